@@ -590,10 +590,12 @@ def _zero_cut(kind: str, rigid_tol: float, s: float) -> float:
     return rigid_tol * s if kind == "damped" else 0.0
 
 
-def _split(lam, U, V, rigid_cut, center, complete_pairs=False):
+def _split(lam, U, V, rigid_cut, complete_pairs=False):
     """One member per conjugate pair (Im > 0; a lone Im < 0 member is conjugated), real ones,
-    lambda ~ 0 dropped, sorted by distance to ``center`` (the real shift -s: both paths then
-    rank modes the same way, which for light damping is by natural frequency)."""
+    lambda ~ 0 dropped, sorted by |lambda| (the undamped natural frequency), the order in
+    which both paths keep the lowest modes.  Not by the distance to the shift -s: s can exceed
+    the first frequency tenfold (it is 1 % of a loose upper bound), and then a heavily damped
+    mode lies nearer -s than a lighter one of lower |lambda|, which was kept in its place."""
     real = np.abs(lam.imag) <= _REAL_TOL * np.abs(lam)
     lam = np.where(real, lam.real + 0j, lam)
     lone = np.zeros(lam.size, dtype=bool) if complete_pairs else _lone_lower(lam, U, real)
@@ -604,7 +606,7 @@ def _split(lam, U, V, rigid_cut, center, complete_pairs=False):
     keep = ((lam.imag > 0) | real) & (np.abs(lam) > rigid_cut)
     lam, U = lam[keep], U[:, keep]
     V = V[:, keep] if V is not None else None
-    order = np.argsort(np.abs(lam - center), kind="stable")
+    order = np.argsort(np.abs(lam), kind="stable")
     return lam[order], U[:, order], (V[:, order] if V is not None else None)
 
 
@@ -698,7 +700,7 @@ def dense_modes(mats: Matrices, N, kind, s, rigid_tol, symmetric_k: bool = True,
         # conj(vl) = z with z^T T = lambda z^T; its top half is the modal left vector v^
         V = Phi @ vl[:n].conj()
     U = Phi @ (vr[n:] / D[:, None])
-    lam, U, V = _split(lam, U, V, _zero_cut(kind, rigid_tol, s), -s,
+    lam, U, V = _split(lam, U, V, _zero_cut(kind, rigid_tol, s),
                        complete_pairs=True)  # real LAPACK
     if Q is not None:
         U = Q @ U
@@ -756,7 +758,9 @@ def _arpack(op, v0, k: int, n: int):
 
 
 def sparse_modes(mats: Matrices, N, kind, sigma, k_wanted, rigid_tol, s, target=None):
-    """k_wanted oscillatory modes nearest the shift sigma by ARPACK on (S - sigma I)^-1.
+    """The k_wanted lowest oscillatory modes (smallest |lambda|; with ``target``, those nearest
+    it) by ARPACK on (S - sigma I)^-1, which finds the ones nearest sigma: its count grows until
+    the disc around sigma it searched holds every |lambda| up to the last mode kept.
 
     (S - sigma I) x = b reduces to one n x n solve with P(sigma) = K + sigma C + sigma^2 M:
     P x2 = -M b1 - (C + sigma M) b2, x1 = b2 + sigma x2.  A real sigma keeps ARPACK in real
@@ -781,14 +785,23 @@ def sparse_modes(mats: Matrices, N, kind, sigma, k_wanted, rigid_tol, s, target=
         mu, X = found
         ok = np.abs(mu) > 0
         lam = sg + 1.0 / mu[ok]
-        lam, U, _ = _split(lam, X[n:, ok], None, _zero_cut(kind, rigid_tol, s), sg)
+        radius = 1.0 / np.abs(mu[ok]).min()  # ARPACK found every lambda with |lambda - sg| < it
+        lam, U, _ = _split(lam, X[n:, ok], None, _zero_cut(kind, rigid_tol, s))
         if target is not None:
             lam, U = _nearest(lam, U, target)
-        n_osc = int(np.sum(lam.imag > 0))
-        if n_osc >= k_wanted:
-            last = np.flatnonzero(lam.imag > 0)[k_wanted - 1]
-            return lam[: last + 1], U[:, : last + 1], lu, k
+        osc = np.flatnonzero(lam.imag > 0)
+        if osc.size >= k_wanted:
+            last = osc[k_wanted - 1]
+            if target is not None or _all_below_found(lam[last], sg, radius):
+                return lam[: last + 1], U[:, : last + 1], lu, k
         k = 2 * k
+
+
+def _all_below_found(lam_last, sg, radius: float) -> bool:
+    """Whether every eigenvalue with |lambda| <= |lam_last| is among ARPACK's, i.e. in the disc
+    |lambda - sg| < radius that it searched: |lambda - sg| <= |lambda| + |sg| (with a margin of
+    1e-8 relative for the rounding of the values)."""
+    return bool((abs(lam_last) + abs(sg)) * (1.0 + 1e-8) < radius)
 
 
 def _nearest(lam, U, target):
@@ -810,8 +823,7 @@ def sparse_left_vectors(mats: Matrices, N, kind, sigma, s, lu, k, lam, rigid_tol
         return None
     mu, X = found
     ok = np.abs(mu) > 0
-    lam_l, V_l, _ = _split(sg + 1.0 / mu[ok], X[n:, ok], None, _zero_cut(kind, rigid_tol, s),
-                           sg)
+    lam_l, V_l, _ = _split(sg + 1.0 / mu[ok], X[n:, ok], None, _zero_cut(kind, rigid_tol, s))
     dist = np.abs(lam[:, None] - lam_l[None, :]) / np.abs(lam)[:, None]
     V = np.empty((n, lam.size), dtype=complex)
     used = np.zeros(lam_l.size, dtype=bool)
@@ -836,8 +848,8 @@ def solve(mats: Matrices, n_modes, method: str = "auto", *, shift=None, target_h
           rigid_tol: float = 1e-3, rigid: np.ndarray | None = None) -> Spectrum:
     """Rigid-body modes, then the lowest ``n_modes`` oscillatory modes (or all, ``n_modes=None``).
 
-    "lowest" means nearest the real shift -s for both paths, i.e. smallest |lambda| up to a
-    damping correction of order s (s is 1 % of an upper bound of the lowest frequency).
+    "lowest" means smallest |lambda| (undamped natural frequency) for both paths; the sparse
+    path, which finds the modes nearest its shift -s, widens its search until that is certain.
 
     The result is checked against the thresholds of :mod:`._accuracy` (eigen residual,
     biorthonormality, eigenvalue error bound).  A sparse result that fails is recomputed by
