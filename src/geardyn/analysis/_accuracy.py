@@ -188,15 +188,56 @@ def implausible_values(system) -> list[str]:
     return found
 
 
+#: Element length / outer diameter below which a refusal names the shaft's mesh as the likely
+#: cause.  So short a Timoshenko element carries a bending mode's motion through shear terms
+#: (~ kappa G A / l) that are ~(d / l)^2 larger than the energy they store and cancel in
+#: rounding; the error bound of a shaft's slow modes grows about as (d / l)^3.5 (the paper's
+#: model with the driving shaft cut into 100 ... 1600 elements, its bearing and gear left at
+#: nodes 16 and 8: 2.3e-9 at l/d = 0.069, 2.8e-7 at 0.017, 3.2e-6 at 0.0086, 5.0e-5 at 0.0043).
+SHORT_ELEMENT_RATIO = 0.02
+#: The element length / diameter the advice asks for (bound ~1e-9 in the case above).
+ADVISED_ELEMENT_RATIO = 0.1
+
+
+def short_elements(system) -> str | None:
+    """The shaft section whose elements are shortest relative to its outer diameter, in model
+    terms with the fix, when that ratio is below :data:`SHORT_ELEMENT_RATIO`; else None."""
+    worst = None
+    for i, shaft in enumerate(getattr(system, "shafts", ()) or ()):
+        for j, sec in enumerate(shaft.sections):
+            ratio = sec.length / sec.n_elements / sec.outer_diameter
+            if ratio < SHORT_ELEMENT_RATIO and (worst is None or ratio < worst[0]):
+                worst = (ratio, i, j, shaft.name, sec)
+    if worst is None:
+        return None
+    ratio, i, j, name, sec = worst
+    most = max(1, int(sec.length / (ADVISED_ELEMENT_RATIO * sec.outer_diameter)))
+    return (f"shafts.{i}.sections.{j}.n_elements = {sec.n_elements} (shaft {name!r}): elements "
+            f"{1e3 * sec.length / sec.n_elements:.3g} mm long, {ratio:.2g} x the "
+            f"{1e3 * sec.outer_diameter:.3g} mm diameter, far below what a Timoshenko element "
+            f"needs for good conditioning (its shear terms, ~(d/l)^2 larger than the bending "
+            f"energy they carry, cancel in rounding); use fewer elements (at most {most} on "
+            f"that section: length >= {ADVISED_ELEMENT_RATIO:g} x diameter)")
+
+
 def likely_cause(mats) -> str:
-    """The model values no machine has (if any), then the DOF whose damping, stiffness or mass
-    is most out of scale, named in model terms."""
-    odd = implausible_values(getattr(mats, "system", None))
+    """The model values no machine has (if any), then shaft elements too short for their
+    diameter (if any), then the DOF whose damping, stiffness or mass is most out of scale,
+    named in model terms."""
+    system = getattr(mats, "system", None)
+    odd = implausible_values(system)
     numeric = _numeric_cause(mats)
+    mesh = short_elements(system)
+    if mesh is not None:
+        numeric = mesh if numeric == _NO_SINGLE_CAUSE else f"{mesh}; and {numeric}"
     if odd:
         return (f"{'; '.join(odd[:3])}{' ...' if len(odd) > 3 else ''} (a unit slip? the API "
                 f"takes SI units); and {numeric}")
     return numeric
+
+
+_NO_SINGLE_CAUSE = ("no single out-of-scale element found; the spectrum is ill-conditioned as "
+                    "a whole")
 
 
 def _numeric_cause(mats) -> str:
@@ -225,7 +266,7 @@ def _numeric_cause(mats) -> str:
         where = _bearing_at(mats, i, "k") or f"stiffness at {_label(mats, i)}"
         return (f"{where}: the DOF stiffness-to-mass frequencies span {spread:.1e} (a very soft "
                 f"support or a very slender shaft next to very stiff parts)")
-    return "no single out-of-scale element found; the spectrum is ill-conditioned as a whole"
+    return _NO_SINGLE_CAUSE
 
 
 def refuse(mats, failure: str, tried: str) -> AccuracyError:
