@@ -75,7 +75,11 @@ def refined_eigenvalues(mats, lam: np.ndarray, lo: float, hi: float) -> np.ndarr
     kept when 10 eps ||T||_F |lambda - sigma|^2 <= _KEEP |lambda|; shifts are placed
     (1 % of |lambda| off QZ's value) until every band member of QZ has a kept value within
     1 % of it.  A band member that no shift confirms keeps QZ's value (it can then only make
-    the comparison fail, never hide a missing mode)."""
+    the comparison fail, never hide a missing mode) -- unless it lies well inside the disc
+    around its own shift where that shift computes every eigenvalue to _KEEP: then no
+    eigenvalue is there, and the value is QZ's displaced copy of a kept one (a soft-support
+    pair next to a 5e10 N/m bearing came out of QZ 1.8 % off with one BLAS thread, 0.005 %
+    with several; tests/property/test_oracle.py)."""
     upper = lam.imag >= -1e-9 * np.abs(lam)  # conjugates of the stored members are not compared
     band = (np.abs(lam) >= lo) & (np.abs(lam) <= hi) & upper
     A, B, w0 = scaled_pencil(mats)
@@ -84,8 +88,9 @@ def refined_eigenvalues(mats, lam: np.ndarray, lo: float, hi: float) -> np.ndarr
     for l0 in lam[band][np.argsort(np.abs(lam[band]))]:
         if _confirmed(l0, kept):
             continue
-        kept.extend(v for v in _shift_invert(A, B, w0, l0) if not _confirmed(v, kept, 1e-10))
-        if not _confirmed(l0, kept):
+        found, trusted = _shift_invert(A, B, w0, l0)
+        kept.extend(v for v in found if not _confirmed(v, kept, 1e-10))
+        if not _confirmed(l0, kept) and not _SHIFT_OFFSET * abs(l0) < 0.5 * trusted:
             unconfirmed.append(l0)
     return np.concatenate([lam[~band], np.array(kept, dtype=complex),
                            np.array(unconfirmed, dtype=complex)])
@@ -95,10 +100,16 @@ def _confirmed(l0, kept, rel: float = 1e-2) -> bool:
     return bool(kept) and float(np.min(np.abs(np.array(kept) - l0))) <= rel * abs(l0)
 
 
-def _shift_invert(A, B, w0: float, center: complex) -> np.ndarray:
+#: A shift is placed this fraction of |lambda| off the value it refines.
+_SHIFT_OFFSET = 0.01
+
+
+def _shift_invert(A, B, w0: float, center: complex) -> tuple[np.ndarray, float]:
     """Eigenvalues [rad/s] of the scaled pencil computed accurately by one shift next to
-    ``center``, with sigma 1 % of |center| off it (at 45 deg, off the real axis)."""
-    sigma = center / w0 * (1.0 + 0.01 * np.exp(0.25j * np.pi))
+    ``center``, with sigma 1 % of |center| off it (at 45 deg, off the real axis), and the
+    radius [rad/s] of the disc around sigma within which every eigenvalue is computed to
+    _KEEP (the error estimate below, with |lambda| ~ |center|)."""
+    sigma = center / w0 * (1.0 + _SHIFT_OFFSET * np.exp(0.25j * np.pi))
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         T = sl.lu_solve(sl.lu_factor(B - sigma * A, check_finite=False), A + 0j,
@@ -108,7 +119,8 @@ def _shift_invert(A, B, w0: float, center: complex) -> np.ndarray:
     lam = sigma + 1.0 / mu
     error = 10 * np.finfo(float).eps * np.linalg.norm(T) * np.abs(lam - sigma) ** 2
     good = (error <= _KEEP * np.abs(lam)) & (lam.imag >= -1e-9 * np.abs(lam))
-    return lam[good] * w0
+    trusted = np.sqrt(_KEEP * abs(center / w0) / (10 * np.finfo(float).eps * np.linalg.norm(T)))
+    return lam[good] * w0, float(trusted * w0)
 
 
 def flexible(lam: np.ndarray, rigid_cut: float) -> np.ndarray:
