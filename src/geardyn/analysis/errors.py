@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from geardyn.errors import GeardynError
 
-__all__ = ["AccuracyError", "AnalysisError", "TooFewModesError"]
+__all__ = ["AccuracyError", "AnalysisError", "ReductionError", "TooFewModesError"]
 
 
 class AnalysisError(GeardynError):
@@ -58,3 +58,27 @@ class AccuracyError(AnalysisError):
     def __init__(self, message: str, *, failure: str = "", cause: str = ""):
         super().__init__(message)
         self.failure, self.cause = failure, cause
+
+
+class ReductionError(AccuracyError):
+    """A reduced (Krylov) FRF whose error estimate stays above the requested ``rtol``.
+
+    Raised by ``geardyn.frf(..., method="reduced")`` when adding expansion points no longer
+    brings the estimate down (too many points, or only rounding left to learn).  ``field`` is
+    the argument to change (``"rtol"``), ``value`` its value and ``rule`` the estimate reached.
+
+    Parameters
+    ----------
+    message : str
+        The one-line message.
+    field : str
+        The argument concerned.
+    value : object
+        Its value.
+    rule : str
+        What was reached instead.
+    """
+
+    def __init__(self, message: str, *, field: str = "", value=None, rule: str = ""):
+        super().__init__(message, failure="reduced FRF error estimate")
+        self.field, self.value, self.rule = field, value, rule

@@ -27,7 +27,8 @@ from geardyn.dofs import ROTATION_DOFS as _ROT
 from geardyn.results import ResultMixin, XVar, rad_s_to_rpm, reference_speed
 
 from . import _eigen
-from ._inputs import as_dof_list, check_frequencies, dof_indices, system_matrices
+from ._frf_reduced import DEFAULT_RTOL, reduced_frf
+from ._inputs import _is_real, as_dof_list, check_frequencies, dof_indices, system_matrices
 from ._threads import small_problem_blas
 from .errors import AnalysisError
 from .modal import ModalResult, check_n_modes
@@ -35,6 +36,7 @@ from .modal import ModalResult, check_n_modes
 __all__ = ["frf", "frf_from_modes", "FrfResult", "KINDS"]
 
 KINDS = ("receptance", "mobility", "accelerance")
+METHODS = ("modal", "reduced", "direct")
 _CHUNK = 4096  # frequencies per block of the modal sum
 
 
@@ -62,7 +64,7 @@ class FrfResult(ResultMixin):
     kind : str
         "receptance", "mobility" or "accelerance".
     method : str
-        "modal" or "direct".
+        The method used: "modal", "reduced" or "direct".
     units : tuple of str
         The unit of each (output, input) column, e.g. "m/N".
     n_modes : int or None
@@ -78,7 +80,16 @@ class FrfResult(ResultMixin):
     speed, speed_rpm : float
         Spin speed of the reference shaft [rad/s] and the same in rpm.
     eigen_residual, eigenvalue_error_bound, biorthonormality_residuals : float, float, tuple
-        Accuracy of the modes summed (see :class:`geardyn.ModalResult`); None for "direct".
+        Accuracy of the modes summed (see :class:`geardyn.ModalResult`); None otherwise.
+    error_estimate : float or None
+        "reduced": estimated error, max over frequency of |H - H_exact| relative to the
+        largest |H| of the pair, largest over the pairs (the difference between the last two
+        reduced models and the deviation from full solves at check frequencies, whichever is
+        larger).  None when not estimated ("direct" is exact up to rounding).
+    expansion_frequencies_hz : tuple of float or None
+        "reduced": the expansion points of the Krylov basis [Hz].
+    basis_size : int or None
+        "reduced": vectors in the projection basis.
     """
 
     H: np.ndarray = field(repr=False)
@@ -97,6 +108,9 @@ class FrfResult(ResultMixin):
     eigen_residual: float | None = None
     eigenvalue_error_bound: float | None = None
     biorthonormality_residuals: tuple | None = None
+    error_estimate: float | None = None
+    expansion_frequencies_hz: tuple | None = None
+    basis_size: int | None = None
 
     def __post_init__(self):
         self.H.flags.writeable = False
@@ -120,9 +134,11 @@ class FrfResult(ResultMixin):
 
     def to_dict(self) -> dict:
         """{"frequency_hz": [...], "H[out<-in]": [[real, imag], ...] per pair, "units[out<-in]",
-        plus "kind", "method" and "speed_rpm"}: plain lists and numbers (JSON-ready)."""
+        plus "kind", "method", "error_estimate" and "speed_rpm"}: plain lists and numbers
+        (JSON-ready)."""
         d: dict = {"frequency_hz": self.frequencies_hz.tolist(), "kind": self.kind,
-                   "method": self.method, "speed_rpm": self.speed_rpm}
+                   "method": self.method, "error_estimate": self.error_estimate,
+                   "speed_rpm": self.speed_rpm}
         name = "/".join
         for o, out in enumerate(self.outputs):
             for i, inp in enumerate(self.inputs):
@@ -159,6 +175,11 @@ class FrfResult(ResultMixin):
         f = self.frequencies_hz
         how = (f"{self.method}, {self.n_modes} modes" if self.method == "modal"
                else self.method) + (" + residual" if self.residual else "")
+        if self.method == "reduced":
+            how += (f", {len(self.expansion_frequencies_hz)} expansion points, basis "
+                    f"{self.basis_size}")
+        if self.error_estimate is not None:
+            how += f", estimated error {self.error_estimate:.1e}"
         lines = [f"{self.kind} FRF ({how}), {f.size} frequencies {f.min():g}..{f.max():g} Hz, "
                  f"speed {self.speed_rpm:g} rpm"]
         for o, i, pair in self._pair_names():
@@ -192,6 +213,8 @@ class FrfResult(ResultMixin):
                  "complete": int(self.complete)}
         if self.n_modes is not None:
             attrs["n_modes"] = self.n_modes
+        if self.error_estimate is not None:
+            attrs["error_estimate"] = float(self.error_estimate)
         return data_vars, coords, attrs
 
 
@@ -314,12 +337,7 @@ def _direct_frf(mats, w, o, i, kind):
     """H(w) by one sparse LU of K - w^2 M + i w C per frequency, all inputs at once.  The
     fill-reducing column ordering of the first factorisation is kept for every frequency
     (:class:`_DynamicStiffness`): the pattern does not change, so neither does a good order."""
-    if np.any(w == 0):
-        s = _eigen.default_shift(mats)
-        if _eigen.rigid_body_modes(mats, s, 1e-3).shape[1]:
-            raise AnalysisError("frequencies_hz contains 0.0: K is singular (rigid-body mode), "
-                                "the direct solve is undefined there; start above 0 Hz "
-                                "(CLI: --fmin) or use method='modal', which gives ±inf there")
+    _refuse_zero_hz(mats, w, "direct")
     E = np.zeros((mats.n, i.size), dtype=complex)
     E[i, np.arange(i.size)] = 1.0
     H = np.empty((w.size, o.size, i.size), dtype=complex)
@@ -334,6 +352,29 @@ def _direct_frf(mats, w, o, i, kind):
             ) from None
     H *= _kind_factor(kind, w)[:, None, None]
     return H
+
+
+def _refuse_zero_hz(mats, w, method: str):
+    """0 Hz with a rigid-body mode: K is singular, the response unbounded; only the modal
+    form, which treats the rigid part analytically, returns it (as ±inf)."""
+    if np.any(w == 0):
+        s = _eigen.default_shift(mats)
+        if _eigen.rigid_body_modes(mats, s, 1e-3).shape[1]:
+            raise AnalysisError(f"frequencies_hz contains 0.0: K is singular (rigid-body mode), "
+                                f"the {method} solve is undefined there; start above 0 Hz "
+                                f"(CLI: --fmin) or use method='modal', which gives ±inf there")
+
+
+def _reduced_result(request, rtol: float) -> FrfResult:
+    mats, w = request.model, request.w
+    _refuse_zero_hz(mats, w, "reduced")
+    kind = request.common["kind"]
+    red = reduced_frf(mats, w, request.o, request.i, request.common["units"],
+                      _kind_factor(kind, w), rtol=rtol)
+    return request.result(red.H, method="reduced", complete=False, n_rigid_body=None,
+                          error_estimate=red.error_estimate,
+                          expansion_frequencies_hz=red.expansion_hz,
+                          basis_size=red.basis_size)
 
 
 class _DynamicStiffness:
@@ -403,7 +444,7 @@ def _count_modes_below(mats, omega_c: float) -> int | None:
 def frf(system, frequencies_hz, inputs, outputs, method: str = "modal",
         kind: str = "receptance", *, n_modes: int | str | None = None, residual: bool = True,
         cutoff_factor: float = 2.0, speed: float | None = None, modal_method: str = "auto",
-        speed_rpm: float | None = None) -> FrfResult:
+        speed_rpm: float | None = None, rtol: float = DEFAULT_RTOL) -> FrfResult:
     """FRF matrix between ``inputs`` and ``outputs`` DOFs, e.g. ``("driving", 4, "y")``.
 
     Parameters
@@ -416,9 +457,14 @@ def frf(system, frequencies_hz, inputs, outputs, method: str = "modal",
     inputs, outputs : tuple or list of tuples
         A DOF ``(shaft, node, dof)`` or a list of them: where the unit harmonic loads act
         and where the response is read.
-    method : {"modal", "direct"}
+    method : {"modal", "reduced", "direct"}
         "modal" (default): superposition, Eq. 25; "direct": a sparse solve of
-        (K - omega^2 M + i omega C) x = f per frequency, input columns only (exact but slow).
+        (K - omega^2 M + i omega C) x = f per frequency, input columns only (exact but slow);
+        "reduced": multi-point Krylov moment matching (a projection on the responses and
+        their frequency derivatives at a few expansion frequencies in the band, added until
+        the error estimate is below ``rtol``; :mod:`geardyn.analysis._frf_reduced`), for
+        large models: a few sparse factorisations instead of one per frequency.  Refused
+        (:class:`~geardyn.analysis.errors.ReductionError`) when it cannot reach ``rtol``.
     kind : {"receptance", "mobility", "accelerance"}
         H [m/N], i omega H or -omega^2 H (default "receptance").
     n_modes : int, "all" or None
@@ -438,9 +484,15 @@ def frf(system, frequencies_hz, inputs, outputs, method: str = "modal",
     cutoff_factor : float
         With ``n_modes=None``: modes below ``cutoff_factor * max(frequencies_hz)`` are kept
         (default 2).
+    rtol : float
+        method="reduced": the error allowed, relative to each pair's largest |H| over the
+        frequencies (default 1e-6).
     """
-    if method not in ("modal", "direct"):
-        raise AnalysisError(f"method={method!r}: use 'modal' or 'direct'")
+    if method not in METHODS:
+        raise AnalysisError(f"method={method!r}: use one of {METHODS}")
+    if not (_is_real(rtol) and 0 < rtol < 1):
+        raise AnalysisError(f"rtol={rtol!r}: must be a number with 0 < rtol < 1",
+                            field="rtol", value=rtol, rule="0 < rtol < 1")
     # neither given: the model's own speed (a LinearModel made with at(speed=...); else 0)
     speed = None if speed is None and speed_rpm is None else \
         reference_speed(speed, speed_rpm, "frf")
@@ -462,6 +514,8 @@ def frf(system, frequencies_hz, inputs, outputs, method: str = "modal",
         if method == "direct":
             return request.result(_direct_frf(mats, w, request.o, request.i, kind),
                                   method="direct", n_rigid_body=None)
+        if method == "reduced":
+            return _reduced_result(request, rtol)
         sp = _default_spectrum(mats, w, n_modes, cutoff_factor, modal_method)
         return _modal_result(request, sp, residual)
 
