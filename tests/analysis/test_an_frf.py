@@ -63,7 +63,7 @@ def test_all_modes_equals_direct_gyroscopic():
 def test_truncated_with_residual_is_close_to_direct(paper):
     f = np.linspace(20.0, 8000.0, 400)
     d = geardyn.frf(paper, f, IN, OUTS, method="direct")
-    default = geardyn.frf(paper, f, IN, OUTS)  # modes below 2 f_max + residual
+    default = geardyn.frf(paper, f, IN, OUTS, method="modal")  # below 2 f_max + residual
     assert not default.complete and default.residual
     assert default.max_mode_frequency_hz >= 2 * 8000.0 * 0.9
     assert rel_err(default.H, d.H) < 1e-4
@@ -125,7 +125,7 @@ def test_free_free_rigid_contribution_closed_form(c_ground):
     ref = np.stack([np.stack([Z[:, 1, 1], -Z[:, 0, 1]], -1),
                     np.stack([-Z[:, 1, 0], Z[:, 0, 0]], -1)], -2) / det[:, None, None]
     for n_modes in ("all", 1, None):
-        res = geardyn.frf(system, f, dofs, dofs, n_modes=n_modes)
+        res = geardyn.frf(system, f, dofs, dofs, method="modal", n_modes=n_modes)
         assert res.n_rigid_body == 1
         assert rel_err(res.H, ref) < 1e-9
 
@@ -226,7 +226,7 @@ def test_second_order_residual_beats_the_static_one(paper, monkeypatch):
     errors = {}
     for order in (0, 2):
         monkeypatch.setattr(frf_module, "RESIDUAL_ORDER", order)
-        h = geardyn.frf(paper, f, IN, OUTS).H
+        h = geardyn.frf(paper, f, IN, OUTS, method="modal").H
         errors[order] = np.abs(h - d).max() / np.abs(d).max()
     assert errors[2] < errors[0] / 4
     assert errors[2] < 1e-6

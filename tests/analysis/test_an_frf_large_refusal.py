@@ -1,5 +1,6 @@
-"""The default (modal) FRF of a model too large for a dense solve: when its sparse modes are
-refused, the refusal reaches the caller instead of a dense solve of every mode.
+"""The modal FRF of a model too large for a dense solve: when its sparse modes are refused,
+the refusal reaches the caller instead of a dense solve of every mode; the default
+(method="auto") passes on to the next cheapest method and says so.
 
 Found by benchmarks/bench_scale.py: at 1024 elements per shaft (10 250 DOF) the sparse solve of
 the 30 modes below 2 f_max is refused (eigenvalue error estimate 1.1e-6 > 1e-6), and the
@@ -37,8 +38,22 @@ def test_a_large_model_gets_the_refusal_not_a_dense_solve(monkeypatch):
     monkeypatch.setattr(_eigen, "_DENSE_REFINE_MAX", model.n_dof - 1)
     with pytest.raises(AccuracyError, match="1.1e-06 above 1e-06"):
         geardyn.frf(model, np.linspace(1.0, 8000.0, 50), ("driving", 5, "y"),
-                    ("driving", 4, "y"))
+                    ("driving", 4, "y"), method="modal")
     assert solve.dense_calls == 0
+
+
+def test_the_default_passes_a_refused_modal_sum_on(monkeypatch):
+    """method="auto" on the paper's model ranks modal first (cost model); refused, the next
+    method (reduced) answers, and the result says why.  Expected values: the direct solve."""
+    model = geardyn.assemble(geardyn.examples.saxena2017())
+    f = np.linspace(20.0, 8000.0, 2000)
+    monkeypatch.setattr(_eigen, "solve", _refusing_sparse_solve(_eigen.solve))
+    monkeypatch.setattr(_eigen, "_DENSE_REFINE_MAX", model.n_dof - 1)
+    res = geardyn.frf(model, f, ("driving", 5, "y"), ("driving", 4, "y"))
+    assert res.method == "reduced" and "modal refused" in res.method_choice
+    ref = geardyn.frf(model, f[::50], ("driving", 5, "y"), ("driving", 4, "y"),
+                      method="direct")
+    assert np.abs(res.H[::50] - ref.H).max() <= 1e-6 * np.abs(ref.H).max()
 
 
 def test_a_small_model_still_falls_back_to_the_dense_solve(monkeypatch):
@@ -47,5 +62,5 @@ def test_a_small_model_still_falls_back_to_the_dense_solve(monkeypatch):
     solve = _refusing_sparse_solve(_eigen.solve)
     monkeypatch.setattr(_eigen, "solve", solve)
     res = geardyn.frf(model, np.linspace(1.0, 8000.0, 50), ("driving", 5, "y"),
-                      ("driving", 4, "y"))
+                      ("driving", 4, "y"), method="modal")
     assert solve.dense_calls == 1 and res.method == "modal"

@@ -193,3 +193,68 @@ def test_one_frequency(paper):
     red = geardyn.frf(paper, [1234.5], IN, OUTS, method="reduced")
     ref = geardyn.frf(paper, [1234.5], IN, OUTS, method="direct")
     assert deviation(red.H, ref.H) <= 1e-9
+
+
+# ------------------------------------------- the modal sum's truncation estimate, method="auto"
+
+
+@pytest.mark.parametrize("kind", ["receptance", "accelerance"])
+def test_modal_truncation_estimate_bounds_its_error(paper, kind):
+    """The truncated modal sum (modes below 2 f_max + residual) is checked against a full
+    solve at the top of the band; its error grows with frequency, so that is its maximum.
+    Reference: the direct solve over 20..8000 Hz (the accelerance weighs the top: 1e-5)."""
+    f = np.linspace(20.0, 8000.0, 400)
+    m = geardyn.frf(paper, f, IN, OUTS, method="modal", kind=kind)
+    d = geardyn.frf(paper, f, IN, OUTS, method="direct", kind=kind)
+    dev = deviation(m.H, d.H)
+    assert not m.complete and dev > 10 * REF_FLOOR  # a real truncation error to bound
+    assert dev <= 1.01 * m.error_estimate + REF_FLOOR
+
+
+def test_modal_estimate_inf_when_modes_inside_the_band_are_omitted(paper):
+    """14 modes reach 6.4 kHz: over a band to 8 kHz the omitted ones resonate inside it."""
+    m = geardyn.frf(paper, np.linspace(20.0, 8000.0, 100), IN, OUTS, method="modal",
+                    n_modes=14)
+    assert m.error_estimate == float("inf") and m.to_dict()["error_estimate"] == "inf"
+
+
+def test_modal_with_every_mode_has_no_estimate(paper):
+    m = geardyn.frf(paper, [100.0, 200.0], IN, OUTS, n_modes="all")
+    assert m.complete and m.error_estimate is None and m.method == "modal"
+
+
+def test_auto_takes_the_modal_sum_when_it_is_cheapest_and_accurate(paper):
+    """Paper's model, receptance, 2000 points: the cost model ranks modal first (within its
+    25 % preference) and its truncation estimate (1e-7) is below rtol."""
+    res = geardyn.frf(paper, np.linspace(1.0, 8000.0, 2000), IN[0], OUTS[0])
+    assert res.method == "modal" and res.error_estimate <= 1e-6
+    assert res.method_choice.startswith("auto: modal (estimated modal")
+
+
+def test_auto_passes_on_a_modal_sum_above_rtol(paper):
+    """Accelerance: the truncated modal sum is 1e-5 off at the top of the band (see
+    test_modal_truncation_estimate_bounds_its_error), so the default takes the reduced
+    method and meets rtol against the direct solve."""
+    f = np.linspace(20.0, 8000.0, 2000)
+    res = geardyn.frf(paper, f, IN, OUTS, kind="accelerance")
+    assert res.method == "reduced" and "modal's estimated error" in res.method_choice
+    d = geardyn.frf(paper, f[::20], IN, OUTS, method="direct", kind="accelerance")
+    assert deviation(res.H[::20], d.H) <= 1e-6
+
+
+def test_auto_with_a_mode_count_is_modal(paper):
+    res = geardyn.frf(paper, [100.0, 200.0], IN, OUTS, n_modes=20)
+    assert res.method == "modal" and res.n_modes == 20
+
+
+def test_cost_model_choices():
+    """The documented choices of the cost model (sizes of bench_scale.py's models: the paper's
+    rotor at 16 and 1024 elements per shaft, 2000 points, one input and output)."""
+    from geardyn.analysis import _frf_choice
+
+    assert _frf_choice.ranked(_frf_choice.costs(170, 2000, 1, 1, 30, 2.0))[0] == "modal"
+    assert _frf_choice.ranked(_frf_choice.costs(10250, 2000, 1, 1, 30, 2.0))[0] == "reduced"
+    # 10-shaft train (850 DOF, 212 modes below 2 f_max): the modal sum is the dearest
+    assert _frf_choice.ranked(_frf_choice.costs(850, 2000, 1, 1, 212, 2.0))[-1] == "modal"
+    # one frequency: one LU is the whole direct solve
+    assert _frf_choice.ranked(_frf_choice.costs(10250, 1, 1, 1, 30, 2.0))[0] == "direct"

@@ -27,6 +27,7 @@ from geardyn.dofs import ROTATION_DOFS as _ROT
 from geardyn.results import ResultMixin, XVar, rad_s_to_rpm, reference_speed
 
 from . import _eigen
+from . import _frf_choice, _frf_reduced
 from ._frf_reduced import DEFAULT_RTOL, reduced_frf
 from ._inputs import _is_real, as_dof_list, check_frequencies, dof_indices, system_matrices
 from ._threads import small_problem_blas
@@ -36,7 +37,7 @@ from .modal import ModalResult, check_n_modes
 __all__ = ["frf", "frf_from_modes", "FrfResult", "KINDS"]
 
 KINDS = ("receptance", "mobility", "accelerance")
-METHODS = ("modal", "reduced", "direct")
+METHODS = ("auto", "modal", "reduced", "direct")
 _CHUNK = 4096  # frequencies per block of the modal sum
 
 
@@ -82,14 +83,20 @@ class FrfResult(ResultMixin):
     eigen_residual, eigenvalue_error_bound, biorthonormality_residuals : float, float, tuple
         Accuracy of the modes summed (see :class:`geardyn.ModalResult`); None otherwise.
     error_estimate : float or None
-        "reduced": estimated error, max over frequency of |H - H_exact| relative to the
-        largest |H| of the pair, largest over the pairs (the difference between the last two
-        reduced models and the deviation from full solves at check frequencies, whichever is
-        larger).  None when not estimated ("direct" is exact up to rounding).
+        Estimated error: max over frequency of |H - H_exact| relative to the largest |H| of
+        the pair, largest over the pairs.  "reduced": the difference between the last two
+        reduced models or the deviation from full solves at check frequencies, whichever is
+        larger.  Truncated "modal": the deviation from a full solve at the top of the band,
+        where the omitted modes weigh most (inf when modes inside the band were omitted).
+        None when every mode was kept (see the eigen accuracy fields) and for "direct"
+        (exact up to rounding).
     expansion_frequencies_hz : tuple of float or None
         "reduced": the expansion points of the Krylov basis [Hz].
     basis_size : int or None
         "reduced": vectors in the projection basis.
+    method_choice : str or None
+        With method="auto": the method taken, the estimated cost of each and why any cheaper
+        one was passed over (None when the method was named).
     """
 
     H: np.ndarray = field(repr=False)
@@ -111,6 +118,7 @@ class FrfResult(ResultMixin):
     error_estimate: float | None = None
     expansion_frequencies_hz: tuple | None = None
     basis_size: int | None = None
+    method_choice: str | None = None
 
     def __post_init__(self):
         self.H.flags.writeable = False
@@ -134,10 +142,12 @@ class FrfResult(ResultMixin):
 
     def to_dict(self) -> dict:
         """{"frequency_hz": [...], "H[out<-in]": [[real, imag], ...] per pair, "units[out<-in]",
-        plus "kind", "method", "error_estimate" and "speed_rpm"}: plain lists and numbers
-        (JSON-ready)."""
+        plus "kind", "method", "method_choice", "error_estimate" and "speed_rpm"}: plain
+        lists and numbers (JSON-ready; an infinite estimate is the string "inf")."""
+        est = self.error_estimate
         d: dict = {"frequency_hz": self.frequencies_hz.tolist(), "kind": self.kind,
-                   "method": self.method, "error_estimate": self.error_estimate,
+                   "method": self.method, "method_choice": self.method_choice,
+                   "error_estimate": est if est is None or np.isfinite(est) else "inf",
                    "speed_rpm": self.speed_rpm}
         name = "/".join
         for o, out in enumerate(self.outputs):
@@ -273,7 +283,8 @@ def _add_rigid(H, coefficients, R):
     H[:, nz] = sub
 
 
-def _modal_frf(mats, sp, w, o, i, kind, residual):
+def _modal_frf(mats, sp, w, o, i, kind, residual, units):
+    """(H, estimated truncation error or None when every mode is kept)."""
     lam = sp.lam
     osc = lam.imag > 0
     no, ni = o.size, i.size
@@ -290,7 +301,39 @@ def _modal_frf(mats, sp, w, o, i, kind, residual):
             H += ((1j * w - sigma) ** k)[:, None, None] * R[None, :, :]
     H *= _kind_factor(kind, w)[:, None, None]
     _add_rigid(H, _rigid_coefficients(kind, w, sp.rigid_kind), _rigid_matrix(sp, o, i))
-    return H
+    if sp.complete or w.max() == 0:
+        return H, None
+    if not sp.lam.size or np.abs(sp.lam).max() <= w.max():
+        return H, float("inf")  # modes omitted inside the band: no bound from the top
+    return H, _truncation_estimate(mats, H, w, o, i, kind, units)
+
+
+def _truncation_estimate(mats, H, w, o, i, kind, units) -> float:
+    """Error of a truncated modal sum: its deviation from the full solve at the top of the
+    band, in the norm of the reduced method's estimate (per pair, relative to the pair's
+    largest |H|).
+
+    The omitted modes lie above the kept ones and their sum minus its Taylor terms about the
+    shift grows with omega (like (omega / omega_omitted)^4 with the residual, ^2 without), and
+    so do the mobility and accelerance factors: the largest truncation error of the band is
+    at its top, where one sparse solve (with a refinement step) measures it.
+    """
+    from scipy.sparse.linalg import splu
+
+    j = int(np.argmax(w))
+    s = 1j * w[j]
+    P = (mats.K + s * mats.C + (s * s) * mats.M).tocsc()
+    E = np.zeros((mats.n, i.size), dtype=complex)
+    E[i, np.arange(i.size)] = 1.0
+    try:
+        lu = splu(P)
+    except RuntimeError:  # an undamped resonance exactly at the top: nothing to compare
+        return float("inf")
+    x = lu.solve(E)
+    x = x + lu.solve(E - P @ x)
+    exact = x[o] * _kind_factor(kind, w[j:j + 1])[0]
+    scale = _frf_reduced._pair_scales(np.where(np.isfinite(H), H, 0.0), units)
+    return float((np.abs(H[j] - exact) / scale).max())
 
 
 #: Terms of the Taylor expansion of the omitted modes about sigma (0: static correction only).
@@ -377,6 +420,54 @@ def _reduced_result(request, rtol: float) -> FrfResult:
                           basis_size=red.basis_size)
 
 
+def _run(name, request, rtol, n_modes, residual, cutoff_factor, modal_method, count):
+    mats, w = request.model, request.w
+    if name == "direct":
+        return request.result(_direct_frf(mats, w, request.o, request.i,
+                                          request.common["kind"]),
+                              method="direct", n_rigid_body=None)
+    if name == "reduced":
+        return _reduced_result(request, rtol)
+    sp = _default_spectrum(mats, w, n_modes, cutoff_factor, modal_method, count)
+    return _modal_result(request, sp, residual)
+
+
+def _auto_result(request, rtol, n_modes, residual, cutoff_factor, modal_method) -> FrfResult:
+    """method="auto": the methods cheapest first (:mod:`._frf_choice`), the first whose
+    accuracy is enough; a truncated modal sum above rtol is kept only if nothing else works."""
+    mats, w = request.model, request.w
+    if n_modes is not None:  # a mode count asks for the modal sum
+        order, count, costs = ["modal"], ..., {}
+    else:
+        count = _modes_below_cutoff(mats, w, cutoff_factor)
+        costs = _frf_choice.costs(mats.n, w.size, request.i.size, request.o.size,
+                                  count if count is not None else 12, cutoff_factor)
+        order = _frf_choice.ranked(costs)
+    notes, fallback, error = [], None, None
+    for name in order:
+        try:
+            res = _run(name, request, rtol, n_modes, residual, cutoff_factor, modal_method,
+                       count)
+        except AnalysisError as exc:  # refused (accuracy, 0 Hz, singular): the next one
+            notes.append(f"{name} refused: {str(exc)[:80]}")
+            error = error or exc
+            continue
+        if name == "modal" and not (res.error_estimate is None or res.error_estimate <= rtol):
+            notes.append(f"modal's estimated error {res.error_estimate:.1e} > rtol={rtol:g}")
+            fallback = res
+            continue
+        return dataclasses.replace(res, method_choice=_choice_text(name, costs, notes))
+    if fallback is not None:  # e.g. 0 Hz, where only the modal sum has a value (±inf)
+        return dataclasses.replace(fallback, method_choice=_choice_text(
+            "modal", costs, notes + ["no other method applies: the modal sum, above rtol"]))
+    raise error
+
+
+def _choice_text(name, costs, notes) -> str:
+    est = ", ".join(f"{k} {v:.2g} s" for k, v in costs.items())
+    return "; ".join([f"auto: {name}" + (f" (estimated {est})" if est else "")] + notes)
+
+
 class _DynamicStiffness:
     """K - w^2 M + i w C on the union pattern of K, M, C (CSC, sorted), with the column
     order of SuperLU's COLAMD from the first frequency reused for the next ones."""
@@ -441,7 +532,7 @@ def _count_modes_below(mats, omega_c: float) -> int | None:
     return int(np.sum(lu.U.diagonal() < 0))
 
 
-def frf(system, frequencies_hz, inputs, outputs, method: str = "modal",
+def frf(system, frequencies_hz, inputs, outputs, method: str = "auto",
         kind: str = "receptance", *, n_modes: int | str | None = None, residual: bool = True,
         cutoff_factor: float = 2.0, speed: float | None = None, modal_method: str = "auto",
         speed_rpm: float | None = None, rtol: float = DEFAULT_RTOL) -> FrfResult:
@@ -457,14 +548,26 @@ def frf(system, frequencies_hz, inputs, outputs, method: str = "modal",
     inputs, outputs : tuple or list of tuples
         A DOF ``(shaft, node, dof)`` or a list of them: where the unit harmonic loads act
         and where the response is read.
-    method : {"modal", "reduced", "direct"}
-        "modal" (default): superposition, Eq. 25; "direct": a sparse solve of
+    method : {"auto", "modal", "reduced", "direct"}
+        "modal": superposition, Eq. 25; "direct": a sparse solve of
         (K - omega^2 M + i omega C) x = f per frequency, input columns only (exact but slow);
         "reduced": multi-point Krylov moment matching (a projection on the responses and
         their frequency derivatives at a few expansion frequencies in the band, added until
         the error estimate is below ``rtol``; :mod:`geardyn.analysis._frf_reduced`), for
         large models: a few sparse factorisations instead of one per frequency.  Refused
         (:class:`~geardyn.analysis.errors.ReductionError`) when it cannot reach ``rtol``.
+        "auto" (default): the cheapest of the three for the problem by a cost model of
+        the DOF count, the modes below ``cutoff_factor * max(frequencies_hz)``, the number of
+        frequencies and of inputs (:mod:`geardyn.analysis._frf_choice`; the modal sum is
+        preferred within 25 %), provided its accuracy is enough: a truncated modal sum whose
+        estimated error exceeds ``rtol``, or a method that refuses, passes to the next
+        cheapest (the direct solve is exact).  Only when no other method applies (0 Hz with a
+        rigid-body mode) is a modal sum above ``rtol`` returned.  The result's ``method``
+        says which was used, ``error_estimate`` its estimated error and ``method_choice``
+        why.  With ``n_modes`` or a ModalResult, "auto" is "modal".  For 2000 frequencies:
+        the paper's model gets the modal sum, a 10 000-DOF rotor and a 10-shaft train (212
+        modes below 2 f_max, where the modal sum costs more than the direct solve) the
+        reduced method; a few frequencies of a large model get the direct solve.
     kind : {"receptance", "mobility", "accelerance"}
         H [m/N], i omega H or -omega^2 H (default "receptance").
     n_modes : int, "all" or None
@@ -485,8 +588,8 @@ def frf(system, frequencies_hz, inputs, outputs, method: str = "modal",
         With ``n_modes=None``: modes below ``cutoff_factor * max(frequencies_hz)`` are kept
         (default 2).
     rtol : float
-        method="reduced": the error allowed, relative to each pair's largest |H| over the
-        frequencies (default 1e-6).
+        method="reduced" or "auto": the error allowed, relative to each pair's largest |H|
+        over the frequencies (default 1e-6; >= 1e-12 for "reduced").
     """
     if method not in METHODS:
         raise AnalysisError(f"method={method!r}: use one of {METHODS}")
@@ -503,7 +606,7 @@ def frf(system, frequencies_hz, inputs, outputs, method: str = "modal",
         if speed not in (None, 0.0, system.speed):
             raise AnalysisError(f"speed={speed!r}: the ModalResult was computed at "
                                 f"speed={system.speed!r}")
-        if method == "modal":
+        if method in ("modal", "auto"):  # auto: the modes given are what there is to use
             return frf_from_modes(system, frequencies_hz, inputs, outputs, kind,
                                   residual=residual)
         speed = system.speed  # the direct solve at the modes' speed, not at 0
@@ -511,6 +614,8 @@ def frf(system, frequencies_hz, inputs, outputs, method: str = "modal",
     request = _request(system, frequencies_hz, inputs, outputs, kind, speed)
     mats, w = request.model, request.w
     with small_problem_blas(2 * mats.n):
+        if method == "auto":
+            return _auto_result(request, rtol, n_modes, residual, cutoff_factor, modal_method)
         if method == "direct":
             return request.result(_direct_frf(mats, w, request.o, request.i, kind),
                                   method="direct", n_rigid_body=None)
@@ -564,14 +669,21 @@ def _request(system, frequencies_hz, inputs, outputs, kind, speed) -> _Request:
                                 kind=kind, units=units, speed=float(mats.speed)))
 
 
-def _default_spectrum(mats, w, n_modes, cutoff_factor, modal_method) -> _eigen.Spectrum:
-    """The modes an FRF over ``w`` keeps: all below cutoff_factor * max(w), or ``n_modes``."""
-    if n_modes is not None:
-        return _eigen.solve(mats, check_n_modes(n_modes), modal_method)
+def _modes_below_cutoff(mats, w, cutoff_factor) -> int | None:
+    """Modes below cutoff_factor * max(w) (None when the inertia count failed)."""
     if not (np.isfinite(cutoff_factor) and cutoff_factor > 0):
         raise AnalysisError(f"cutoff_factor={cutoff_factor!r}: must be > 0")
-    omega_c = cutoff_factor * w.max()
-    count = _count_modes_below(mats, omega_c) if w.max() > 0 else 1
+    return _count_modes_below(mats, cutoff_factor * w.max()) if w.max() > 0 else 1
+
+
+def _default_spectrum(mats, w, n_modes, cutoff_factor, modal_method,
+                      count=...) -> _eigen.Spectrum:
+    """The modes an FRF over ``w`` keeps: all below cutoff_factor * max(w), or ``n_modes``
+    (``count``: that number of modes when already known)."""
+    if n_modes is not None:
+        return _eigen.solve(mats, check_n_modes(n_modes), modal_method)
+    if count is ...:
+        count = _modes_below_cutoff(mats, w, cutoff_factor)
     n_req = min(max(1, count if count is not None else 12), mats.n)
     if modal_method == "dense" or (modal_method == "auto" and (mats.n <= 60 or 3 * n_req >= mats.n)):
         return _eigen.solve(mats, None, "dense")  # the dense solve yields every mode: keep all
@@ -609,14 +721,15 @@ def _whole_clusters(mats, n_req: int, modal_method: str, rtol: float = 1e-6) -> 
 
 
 def _modal_result(request: _Request, sp: _eigen.Spectrum, residual: bool) -> FrfResult:
-    H = _modal_frf(request.model, sp, request.w, request.o, request.i, request.common["kind"],
-                   residual)
+    H, estimate = _modal_frf(request.model, sp, request.w, request.o, request.i,
+                             request.common["kind"], residual, request.common["units"])
     lam_osc = sp.lam[sp.lam.imag > 0]
     return request.result(H, method="modal", n_modes=int(lam_osc.size),
                           max_mode_frequency_hz=float(np.abs(sp.lam).max() / (2 * np.pi))
                           if sp.lam.size else None,
                           residual=bool(residual and not sp.complete), complete=sp.complete,
-                          n_rigid_body=int(sp.rigid.shape[1]), **_accuracy_fields(sp))
+                          n_rigid_body=int(sp.rigid.shape[1]), error_estimate=estimate,
+                          **_accuracy_fields(sp))
 
 
 def _accuracy_fields(sp: _eigen.Spectrum) -> dict:
