@@ -11,12 +11,19 @@ For every size (``geardyn.examples.saxena2017(n_elements=n)``, 5 DOF per node) i
 * direct FRF: ``geardyn.frf(..., method="direct")`` over ``--frf-points`` frequencies
   1..8000 Hz (the issue's table uses 2000; fewer points are timed and scaled to 2000, marked
   "~"),
-* default FRF: ``geardyn.frf(...)`` with its default method, 2000 points,
+* modal FRF: ``geardyn.frf(..., method="modal")`` (modes below 2 f_max + residual), 2000
+  points,
+* reduced FRF: ``geardyn.frf(..., method="reduced")`` (multi-point Krylov, rtol 1e-6),
+  2000 points,
+* default FRF: ``geardyn.frf(...)`` with its default method (``"auto"``: the cheapest of the
+  three by its cost model whose accuracy is enough), 2000 points,
 
 and prints the table and the exponents p of a least-squares fit time ~ DOF^p, over every size
-and over the sizes with >= 2500 DOF.  Beside each size it prints the default FRF's method
-(modes kept, residual) and its deviation from the direct solve, max |H - H_direct| / max
-|H_direct| over the directly solved frequencies (the issue asks for <= 1e-6), and the process's
+and over the sizes with >= 2500 DOF.  Beside each size it prints, for the default, modal and
+reduced FRFs, the method (modes kept, residual; expansion points and basis), the deviation
+from the direct solve, max |H - H_direct| / max |H_direct| over the directly solved
+frequencies (the issue asks for <= 1e-6), and the method's own error estimate (the
+result's ``error_estimate``: same norm), and the process's
 peak resident memory after that size (ru_maxrss: an upper bound of that size's peak, since the
 sizes grow; the issue's modal(12) target is <= 1.5 GB at 100 k DOF).
 
@@ -47,7 +54,9 @@ import time
 import tracemalloc
 
 SIZES = (16, 64, 256, 1024, 2500, 4096, 10000)
-COLUMNS = ("assemble", "modal12", "campbell20", "direct_frf", "default_frf")
+COLUMNS = ("assemble", "modal12", "campbell20", "direct_frf", "modal_frf", "reduced_frf",
+           "default_frf")
+FRF_METHODS = (("modal_frf", "modal"), ("reduced_frf", "reduced"), ("default_frf", None))
 FRF_POINTS = 2000
 FIT_MIN_DOF = 2500
 
@@ -160,12 +169,16 @@ def measure(n_elements: int, frf_points: int) -> dict:
     t, direct = _timed(lambda: geardyn.frf(model, sub, inputs, outputs, method="direct"), 1)
     row["direct_frf"] = t * FRF_POINTS / sub.size if isinstance(t, float) else t
     row["direct_frf_scaled"] = sub.size < FRF_POINTS
-    row["default_frf"], default = _timed(lambda: geardyn.frf(model, freqs, inputs, outputs), rep)
-    row["default_method"] = _method_text(default)
-    if direct is not None and default is not None:
-        step = max(1, FRF_POINTS // frf_points)
-        row["default_vs_direct"] = _deviation(np.asarray(default.H)[::step],
-                                              np.asarray(direct.H))
+    step = max(1, FRF_POINTS // frf_points)
+    for column, method in FRF_METHODS:
+        kw = {} if method is None else {"method": method}
+        row[column], res = _timed(lambda: geardyn.frf(model, freqs, inputs, outputs, **kw), rep)
+        name = column.removesuffix("_frf")
+        row[f"{name}_method"] = _method_text(res)
+        row[f"{name}_estimate"] = None if res is None else res.error_estimate
+        if direct is not None and res is not None:
+            row[f"{name}_vs_direct"] = _deviation(np.asarray(res.H)[::step],
+                                                  np.asarray(direct.H))
     row["peak_rss_mb"] = _peak_rss_mb()
     return row
 
@@ -173,6 +186,9 @@ def measure(n_elements: int, frf_points: int) -> dict:
 def _method_text(res) -> str:
     if res is None:
         return "refused"
+    if res.method == "reduced":
+        return (f"reduced {len(res.expansion_frequencies_hz)} points, basis "
+                f"{res.basis_size}")
     if res.method != "modal":
         return res.method
     return f"modal {res.n_modes} modes" + (" + residual" if res.residual else "")
@@ -191,9 +207,15 @@ def measure_train(n_shafts: int) -> dict:
     default_t, default = _timed(lambda: geardyn.frf(model, freqs, inputs, outputs), 3)
     direct_t, direct = _timed(lambda: geardyn.frf(model, freqs, inputs, outputs,
                                                   method="direct"), 3)
+    reduced_t, reduced = _timed(lambda: geardyn.frf(model, freqs, inputs, outputs,
+                                                    method="reduced"), 3)
     return {"n_shafts": n_shafts, "n_dof": model.n_dof, "default_frf": default_t,
             "direct_frf": direct_t, "default_method": _method_text(default),
-            "default_vs_direct": _deviation(np.asarray(default.H), np.asarray(direct.H))}
+            "default_vs_direct": _deviation(np.asarray(default.H), np.asarray(direct.H)),
+            "reduced_frf": reduced_t, "reduced_method": _method_text(reduced),
+            "reduced_estimate": None if reduced is None else reduced.error_estimate,
+            "reduced_vs_direct": None if reduced is None else
+            _deviation(np.asarray(reduced.H), np.asarray(direct.H))}
 
 
 def fit_exponent(rows, column: str, min_dof: int = 0) -> float | None:
@@ -217,19 +239,24 @@ def _fmt(seconds) -> str:
 def print_table(rows, title: str):
     print(f"\n{title}")
     print("| elements per shaft | DOF | assemble (peak) | modal 12 | Campbell 20 speeds "
-          "| direct FRF 2000 pts | default FRF 2000 pts |")
-    print("|---|---|---|---|---|---|---|")
+          "| direct FRF 2000 pts | modal FRF | reduced FRF | default FRF |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         mark = "~" if r["direct_frf_scaled"] else ""
         print(f"| {r['n_elements']} | {r['n_dof']} | {_fmt(r['assemble'])} "
               f"({r['assemble_peak_mb']:.0f} MB) | {_fmt(r['modal12'])} "
               f"| {_fmt(r['campbell20'])} | {mark}{_fmt(r['direct_frf'])} "
+              f"| {_fmt(r['modal_frf'])} | {_fmt(r['reduced_frf'])} "
               f"| {_fmt(r['default_frf'])} |")
     for r in rows:
-        dev = r.get("default_vs_direct")
-        print(f"  {r['n_elements']} elements: default FRF {r.get('default_method', '?')}, "
-              f"deviation from direct {'n/a' if dev is None else f'{dev:.1e}'}; peak RSS so "
-              f"far {r.get('peak_rss_mb', float('nan')):.0f} MB")
+        parts = []
+        for name in ("default", "modal", "reduced"):
+            dev, est = r.get(f"{name}_vs_direct"), r.get(f"{name}_estimate")
+            parts.append(f"{name} ({r.get(f'{name}_method', '?')}): deviation from direct "
+                         f"{'n/a' if dev is None else f'{dev:.1e}'}, estimate "
+                         f"{'n/a' if est is None else f'{est:.1e}'}")
+        print(f"  {r['n_elements']} elements: " + "; ".join(parts)
+              + f"; peak RSS so far {r.get('peak_rss_mb', float('nan')):.0f} MB")
     for label, lo in (("all sizes", 0), (f">= {FIT_MIN_DOF} DOF", FIT_MIN_DOF)):
         fits = {c: fit_exponent(rows, c, lo) for c in COLUMNS}
         text = ", ".join(f"{c} {p:.2f}" for c, p in fits.items() if p is not None)
@@ -302,6 +329,10 @@ def main(argv=None) -> int:
               f"({t['default_method']}) {_fmt(t['default_frf'])}, direct {_fmt(t['direct_frf'])}"
               f" (default / direct {t['default_frf'] / t['direct_frf']:.2f}); deviation "
               f"{t['default_vs_direct']:.1e}")
+        if isinstance(t["reduced_frf"], float):
+            print(f"  reduced ({t['reduced_method']}) {_fmt(t['reduced_frf'])} (reduced / "
+                  f"direct {t['reduced_frf'] / t['direct_frf']:.2f}), deviation "
+                  f"{t['reduced_vs_direct']:.1e}, estimate {t['reduced_estimate']:.1e}")
     print(f"load average after: {os.getloadavg()}")
     if args.json:
         with open(args.json, "w", encoding="utf-8") as fh:

@@ -53,8 +53,11 @@ def _peaks(f, mag, count=5):
               help="Highest frequency [Hz].")
 @click.option("--points", type=click.IntRange(2, MAX_POINTS), default=2000, show_default=True,
               help=f"Number of frequencies, evenly spaced (2..{MAX_POINTS:_}).")
-@click.option("--method", type=click.Choice(["modal", "direct"]), default="modal",
-              show_default=True, help="Modal superposition or a direct solve per frequency.")
+@click.option("--method", type=click.Choice(["auto", "modal", "reduced", "direct"]),
+              default="auto", show_default=True,
+              help="Modal superposition, a reduced (Krylov) model, a direct solve per "
+                   "frequency, or auto: the cheapest of them that is accurate to 1e-6 "
+                   "(geardyn.frf's method).")
 @kind_option(KINDS, "receptance", "Displacement (receptance, m/N), velocity (mobility, "
                                   "m/(N s)) or acceleration (accelerance, m/(N s^2)) per force.")
 @speed_option
@@ -101,7 +104,7 @@ def frf(model, inputs, outputs, fmin, fmax, points, method, kind, speed_rpm, csv
     if as_json:
         click.echo(_json({"model": mf.system.name, "source": mf.source} | res.to_dict()))
     elif show_text:
-        _print_peaks(mf, res, f, pairs, method)
+        _print_peaks(mf, res, f, pairs, res.method)
 
     def draw():
         from geardyn.plotting.frf import plot_frf
