@@ -125,12 +125,18 @@ def _timed(fn, repeat: int):
     return t, (out[-1] if out else None)
 
 
-def _deviation(H, H_ref) -> float:
-    """max |H - H_ref| / max |H_ref| (finite entries): the FRF error relative to its peak."""
+def _deviation(H, H_ref, peak=None) -> float:
+    """max |H - H_ref| / max |H_ref| (finite entries): the FRF error relative to its peak.
+
+    ``peak``: the peak from the method's full 2000-point result when H_ref was solved at
+    every k-th frequency only; that subset misses the lightly damped resonance peaks
+    (half-power width ~0.3 Hz), and dividing by its own maximum inflated the paper's model's
+    modal deviation from 4e-8 to 1.9e-6 with --frf-points 100."""
     import numpy as np
 
     ok = np.isfinite(H_ref) & np.isfinite(H)
-    return float(np.abs(H - H_ref)[ok].max() / np.abs(H_ref)[ok].max())
+    scale = np.abs(H_ref)[ok].max() if peak is None else peak
+    return float(np.abs(H - H_ref)[ok].max() / scale)
 
 
 def _peak_rss_mb() -> float:
@@ -177,8 +183,9 @@ def measure(n_elements: int, frf_points: int) -> dict:
         row[f"{name}_method"] = _method_text(res)
         row[f"{name}_estimate"] = None if res is None else res.error_estimate
         if direct is not None and res is not None:
-            row[f"{name}_vs_direct"] = _deviation(np.asarray(res.H)[::step],
-                                                  np.asarray(direct.H))
+            H = np.asarray(res.H)
+            row[f"{name}_vs_direct"] = _deviation(H[::step], np.asarray(direct.H),
+                                                  np.abs(H[np.isfinite(H)]).max())
     row["peak_rss_mb"] = _peak_rss_mb()
     return row
 
