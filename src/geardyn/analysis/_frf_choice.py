@@ -18,9 +18,11 @@ to single-threaded timings of the paper's rotor at 16, 256 and 1024 elements per
   complex Schur form of the 2r-state model (``SCHUR * (2r)^3``) and a back-substitution
   over the frequencies (``BACKSUB * (2r)^2 n_f m``), and ~3 check solves.
 
-Modal is preferred when its estimate is within ``MODAL_MARGIN`` (25 %) of the cheapest: the
-estimates are no better than that, and the modal sum is the paper's method (Eq. 25), whose
-result also says which modes it summed.  The default takes the cheapest whose accuracy is
+Modal is preferred when its estimate is within ``MODAL_MARGIN`` (25 %) of the cheapest or
+below ``MODAL_SMALL`` (0.1 s, where fixed overheads dominate the estimates and the choice
+saves the user nothing): the estimates are no better than that, and the modal sum is the
+paper's method (Eq. 25), whose result also says which modes it summed and how accurate they
+are.  The default takes the cheapest whose accuracy is
 enough: a truncated modal sum must have an
 estimated error <= rtol (else the next method is taken); the reduced method refuses by itself
 when it cannot reach rtol; the direct solve is exact.
@@ -41,6 +43,7 @@ SCHUR = 6e-9
 BACKSUB = 5e-10
 ROUNDS = 4
 MODAL_MARGIN = 1.25
+MODAL_SMALL = 0.1
 
 
 def _lu(n: int) -> float:
@@ -78,9 +81,11 @@ def costs(n: int, n_f: int, m: int, p: int, k_cut: int, cutoff_factor: float) ->
 
 
 def ranked(estimates: dict) -> list:
-    """Method names, cheapest first (modal first within MODAL_MARGIN of the cheapest)."""
+    """Method names, cheapest first (modal first within MODAL_MARGIN of the cheapest or
+    below MODAL_SMALL)."""
     order = sorted(estimates, key=estimates.get)
-    if "modal" in estimates and estimates["modal"] <= MODAL_MARGIN * estimates[order[0]]:
+    if "modal" in estimates and estimates["modal"] <= max(MODAL_MARGIN * estimates[order[0]],
+                                                          MODAL_SMALL):
         order.remove("modal")
         order.insert(0, "modal")
     return order

@@ -559,7 +559,7 @@ def frf(system, frequencies_hz, inputs, outputs, method: str = "auto",
         "auto" (default): the cheapest of the three for the problem by a cost model of
         the DOF count, the modes below ``cutoff_factor * max(frequencies_hz)``, the number of
         frequencies and of inputs (:mod:`geardyn.analysis._frf_choice`; the modal sum is
-        preferred within 25 %), provided its accuracy is enough: a truncated modal sum whose
+        preferred within 25 % or below 0.1 s), provided its accuracy is enough: a truncated modal sum whose
         estimated error exceeds ``rtol``, or a method that refuses, passes to the next
         cheapest (the direct solve is exact).  Only when no other method applies (0 Hz with a
         rigid-body mode) is a modal sum above ``rtol`` returned.  The result's ``method``
