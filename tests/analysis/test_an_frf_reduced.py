@@ -83,6 +83,23 @@ def test_estimate_bounds_the_error_of_a_loose_model(paper, rtol):
     assert deviation(red.H, ref.H) <= red.error_estimate + REF_FLOOR
 
 
+def test_refined_2570_dof_model_equals_direct_solve():
+    """The paper's rotor at 256 elements per shaft (2570 DOF), 2000 points: reduced against
+    the direct solve at every 50th frequency (from 20 Hz), relative to the reduced FRF's own
+    peak over all 2000 points (the subset misses the resonance peaks).  The default takes
+    the reduced method here (cost model) and gives the same."""
+    model = geardyn.assemble(geardyn.examples.saxena2017(n_elements=256))
+    f = np.linspace(20.0, 8000.0, 2000)
+    ins, outs = [("driving", 80, "y")], [("driving", 64, "y"), ("driven", 128, "y")]
+    red = geardyn.frf(model, f, ins, outs, method="reduced")
+    ref = geardyn.frf(model, f[::50], ins, outs, method="direct")
+    peak = np.abs(red.H).max(axis=0)
+    dev = float((np.abs(red.H[::50] - ref.H).max(axis=0) / peak).max())
+    assert dev <= 1e-6 and dev <= red.error_estimate + REF_FLOOR
+    default = geardyn.frf(model, f, ins, outs)
+    assert default.method == "reduced" and np.array_equal(default.H, red.H)
+
+
 def test_tight_rtol(paper):
     """rtol = 1e-9: the reduced model agrees with the direct solve (from 20 Hz) to 1e-9, and
     takes at least the basis of the default."""
