@@ -109,3 +109,55 @@ def test_a_coupling_joins_the_kinematic_rotation_of_its_shafts():
         N = _eigen.iterative_rigid_modes(m, _eigen.default_shift(m), 1e-3)
     assert exact.shape == N.shape == (m.n_dof, 1)
     assert _m_distance(m, N, exact) < 1e-10  # measured 2.5e-14
+
+
+def rocking_on_a_soft_support():
+    """A case of the property strategy's slow profile (its floats, not rounded): an 89 mm x
+    0.28 m shaft on a 1e3 N/m (cross-coupled) and a 1e8 N/m bearing, next to a 4.3 mm x 1 m
+    one on 1e6 N/m (damped, cross-coupled) and 7.5e7 N/m, 98 elements each, at 3000 rad/s.
+    Every DOF of both is held by a bearing (k_xx, k_torsion, k_yy, k_zz), so K has no null
+    space; the thick shaft's y and z rocking about its stiff bearing (14.7 rad/s, undamped
+    symmetric part) has a diagonally scaled Rayleigh quotient of 9.3e-11, below the
+    zero-stiffness count's 1e-10 cut, so the count says 2."""
+    def bearing(shaft, node, k, c, cross):
+        return Bearing(shaft, node, k, k, c_yy=c, c_zz=c, k_yz=cross * k, k_zy=-cross * k,
+                       k_xx=k, k_torsion=1e-3 * k)
+
+    steel = Material(2.1e11, 0.3, 7850.0)  # the property strategy's
+    thick = Shaft("s0", (ShaftSection(0.27941902120819967, 0.08885971845451796,
+                                      n_elements=98),), steel)
+    slender = Shaft("s1", (ShaftSection(1.0, 0.004320993595625368, n_elements=98),), steel)
+    return System(shafts=(thick, slender),
+                  bearings=(bearing("s0", 0, 1e3, 0.1, 0.3), bearing("s0", 98, 1e8, 0.0, 0.0),
+                            bearing("s1", 0, 1e6, 1e4, 0.3),
+                            bearing("s1", 98, 74847484.63866362, 0.0, 0.0)))
+
+
+def test_soft_modes_below_the_counts_cut_are_not_missing_rigid_modes(monkeypatch):
+    """The search finds 0 rigid modes (the rocking pair has stiffness energy 4.6e-11 of
+    |x|^T |K| |x|, 46 000 x the rigid test's 1e-12), the count 2: it was refused as
+    'rigid-body detection is ambiguous'.  The two rocking Ritz vectors explain the count, so 0
+    stands, quietly.  Expected: 0 (no DOF is free: the lowest eigenvalue of the undamped
+    symmetric pencil, by a dense symmetric eigh, is 14.7^2 (rad/s)^2 > 0), and a count
+    of 3 is still refused."""
+    from scipy.linalg import eigh
+
+    from geardyn.analysis._inputs import system_matrices
+
+    mats = system_matrices(rocking_on_a_soft_support(), 3000.0)
+    s = _eigen.default_shift(mats)
+    ksym = ((mats.K + mats.K.T) * 0.5).tocsc()
+    assert _eigen.zero_stiffness_count(ksym) == 2  # the premise
+    d = 1.0 / np.sqrt(mats.M.diagonal())
+    lowest = eigh(d[:, None] * ksym.toarray() * d[None, :],
+                  d[:, None] * mats.M.toarray() * d[None, :], eigvals_only=True,
+                  subset_by_index=[0, 0])[0]
+    assert np.sqrt(lowest) == pytest.approx(14.71, abs=0.01)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)
+        N = _eigen.iterative_rigid_modes(mats, s, 1e-3)
+    assert N.shape == (mats.n, 0)
+    monkeypatch.setattr(_eigen, "zero_stiffness_count", lambda K: 3)
+    monkeypatch.setattr(_eigen, "_RIGID_BLOCK_MAX", 16)  # the refusal after a short widening
+    with pytest.raises(geardyn.analysis.AnalysisError, match="ambiguous"):
+        _eigen.iterative_rigid_modes(mats, s, 1e-3)

@@ -323,14 +323,45 @@ def iterative_rigid_modes(mats: Matrices, s: float, rigid_tol: float):
                 break
             prev = r
         separated = r < b and low > _RIGID_GAP * thr
-        if (r < b and (expected is None or r >= expected)) or b >= min(n, _RIGID_BLOCK_MAX) \
-                or (separated and b >= 2 * ((expected or 0) + 4)):
+        explained = expected is not None and r < min(expected, b) \
+            and _soft_directions_explain_count(X, Ksym, theta, rigid, expected)
+        if (r < b and (expected is None or r >= expected or explained)) \
+                or b >= min(n, _RIGID_BLOCK_MAX) or (separated and b >= 2 * ((expected or 0) + 4)):
             break
         b = min(n, 2 * b)  # every Ritz vector was rigid, or some were missed: widen the block
-    N = _reconciled_basis(X, Ksym, absK, theta, rigid, expected, separated)
-    if not converged and not _rigid_basis_confirmed(mats, N, expected):
+    N = _reconciled_basis(X, Ksym, absK, theta, rigid, expected, separated or explained)
+    if not converged and not _rigid_basis_confirmed(mats, N, r if explained else expected):
         _warn_unconverged(gap, s)
     return N
+
+
+def _soft_directions_explain_count(X, Ksym, theta, rigid, expected: int) -> bool:
+    """Whether the zero-stiffness count's directions beyond the r rigid vectors are soft
+    flexible ones of the block: Ritz vectors that failed the rigid tests (their stiffness
+    energy is above _RIGID_REL of |x|^T |K| |x|, far above rounding) but whose Rayleigh
+    quotient of the diagonally scaled K is below the count's cut _RIGID_COUNT_TOL (a 14.7 rad/s
+    rocking mode of a 89 mm shaft pivoting about a 1e8 N/m bearing on a 1e3 N/m one: 9.3e-11).
+    True when exactly ``expected - r`` such vectors exist and, with the rigid ones, span a
+    subspace whose largest scaled Rayleigh quotient is below the cut: then the count has its
+    ``expected`` directions and no null vector can be missing (it would be one more below the
+    cut, by Courant-Fischer, and the count would be larger)."""
+    from scipy.linalg import eigh
+
+    w = np.abs(Ksym.diagonal())
+    w = np.where(w == 0, 1.0, w)  # zero_stiffness_count's D^-2
+    with np.errstate(divide="ignore", invalid="ignore"):
+        q = theta / np.einsum("ij,ij->j", X, w[:, None] * X)
+    soft = ~rigid & (q < _RIGID_COUNT_TOL)
+    if int(rigid.sum() + soft.sum()) != expected:
+        return False
+    S = X[:, rigid | soft]
+    H = S.T @ np.asarray(Ksym @ S)
+    G = S.T @ (w[:, None] * S)
+    try:
+        top = eigh(0.5 * (H + H.T), 0.5 * (G + G.T), eigvals_only=True)[-1]
+    except np.linalg.LinAlgError:
+        return False
+    return bool(top < _RIGID_COUNT_TOL)
 
 
 def _reconciled_basis(X, Ksym, absK, theta, rigid, expected, separated):
@@ -338,7 +369,8 @@ def _reconciled_basis(X, Ksym, absK, theta, rigid, expected, separated):
     zero-stiffness directions (None: no count).  More flagged vectors than the count: the extra
     ones passed only the absolute test (omega < rigid_tol s), i.e. slow flexible modes of a soft
     support under a large shift, so the relative test alone decides.  A disagreement that
-    remains without a clear frequency gap (``separated``) is refused."""
+    remains without a clear frequency gap or soft directions that explain the count
+    (``separated``, :func:`_soft_directions_explain_count`) is refused."""
     r = int(rigid.sum())
     if expected is not None and r > expected:
         strict = _rigid_flags(X, Ksym, absK, theta, 0.0)
