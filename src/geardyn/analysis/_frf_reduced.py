@@ -239,7 +239,7 @@ def reduced_frf(mats, w: np.ndarray, o: np.ndarray, i: np.ndarray, units, weight
     while True:
         from_check = not new
         if from_check:  # converged by the estimate: check against the full solve
-            checks = _check(mats, w, H, eps, points, o, i, B, units, moments, weight, rtol)
+            checks = _check(mats, w, H, eps, o, i, B, units, moments, weight, rtol)
             checked_hz += [c.omega / (2 * np.pi) for c, _ in checks]
             checked_err = max([0.0] + [e for _, e in checks])  # of the model as it is now
             new = [c.omega for c, e in checks if e > rtol]
@@ -269,10 +269,12 @@ def reduced_frf(mats, w: np.ndarray, o: np.ndarray, i: np.ndarray, units, weight
                       checked_hz=tuple(checked_hz))
 
 
-def _check(mats, w, H, eps, points, o, i, B, units, moments, weight, rtol) -> list:
+def _check(mats, w, H, eps, o, i, B, units, moments, weight, rtol) -> list:
     """(factor, deviation of H from the full solve) at the frequency of the last estimate's
-    maximum and at the largest response (where a resonance amplifies a basis error most),
-    both away from the expansion points (where H interpolates).
+    maximum and at the largest response (where a resonance amplifies a basis error most).
+    Expansion points are not skipped: one whose moments were already in the basis to
+    _RANK_TOL adds no vectors, and at a lightly damped resonance that remainder still costs
+    2e-7 (the paper's rotor at 1024 elements per shaft, 573 Hz).
 
     A full solve whose refinement step moved it by more than rtol / 10 (near a rigid-body
     mode at low frequency: K - omega^2 M is ill-conditioned there, and the reduced model,
@@ -280,7 +282,7 @@ def _check(mats, w, H, eps, points, o, i, B, units, moments, weight, rtol) -> li
     such a frequency is skipped for the next candidate.
     """
     scale = _pair_scales(H, units)
-    free = ~np.isin(w, points)
+    free = np.ones(w.size, dtype=bool)  # not checked yet in this round
     peak = (np.abs(H) / scale).reshape(w.size, -1).max(axis=1)
     out = []
     for score in (eps, peak):
