@@ -9,7 +9,10 @@ Models: ``two-stage-reducer`` (the packaged 23/61 x 25/73 reducer: motor, input,
 intermediate and output shafts, tabulated bearings; the default) and ``gear-train-3``
 (:func:`geardyn.examples.gear_train` with ``n_shafts=3``: three shafts in series, 255 DOF).
 
-Target (2-core machine): 1500 speeds in <= 30 s.  ``--compare N`` also times N speeds with
+Target (2-core machine): 1500 speeds in <= 30 s.  Printed: a cold sweep of ``--cold`` speeds
+(every speed by ARPACK from scratch, the floor), then the 1500 speeds serially (each speed
+warm-started from the previous one's modes, :mod:`geardyn.analysis._eigen_warm`) and on
+``--workers`` processes (default auto), each with its ratio to the cold cost per speed.  ``--compare N`` also times N speeds with
 geardyn's BLAS policy off (``unchanged``: BLAS threads as the environment gives them), the
 setting under which the 1500-speed sweep of the issue took 7.5 minutes; the sweep runs its
 eigen-solves and its mode tracking with single-threaded BLAS (``geardyn.analysis._threads``).
@@ -40,15 +43,31 @@ def _system(name: str):
     raise SystemExit(f"--model {name!r}: use two-stage-reducer or gear-train-3")
 
 
-def _sweep(system, n_speeds: int, n_modes: int, max_rpm: float, progress: bool) -> dict:
+def _sweep(system, n_speeds: int, n_modes: int, max_rpm: float, progress: bool,
+           workers=1, warm: bool = True) -> dict:
+    """One timed sweep; ``warm=False`` solves every speed cold (ARPACK from scratch, the
+    path before the warm start: the floor this run is compared with)."""
+    from geardyn.analysis import _eigen_warm
     from geardyn.analysis.campbell import campbell
 
     speeds = np.linspace(0.0, max_rpm, n_speeds)
-    t0 = time.perf_counter()
-    res = campbell(system, speeds, n_modes, progress=progress)
-    elapsed = time.perf_counter() - t0
+    cold_every = _eigen_warm._COLD_EVERY
+    _eigen_warm._COLD_EVERY = cold_every if warm else 0  # 0: no case is refined warm
+    try:
+        t0 = time.perf_counter()
+        res = campbell(system, speeds, n_modes, progress=progress, workers=workers)
+        elapsed = time.perf_counter() - t0
+    finally:
+        _eigen_warm._COLD_EVERY = cold_every
     return {"speeds": n_speeds, "seconds": elapsed, "ms_per_speed": 1e3 * elapsed / n_speeds,
-            "method": res.method, "min_tracking_mac": float(res.tracking_mac.min())}
+            "method": res.method, "min_tracking_mac": float(res.tracking_mac.min()),
+            "workers": workers, "warm": warm, "eigenvalues": res.eigenvalues}
+
+
+def _workers(text: str, n_speeds: int):
+    from geardyn.analysis._campbell_sweep import worker_count
+
+    return worker_count(text if text == "auto" else int(text), n_speeds)
 
 
 def _compare(system, n_speeds: int, n_modes: int, max_rpm: float) -> dict:
@@ -73,6 +92,10 @@ def main(argv=None) -> int:
     parser.add_argument("--max-rpm", type=float, default=3000.0)
     parser.add_argument("--compare", type=int, default=0, metavar="N",
                         help="also time N speeds with the BLAS policy off and on")
+    parser.add_argument("--cold", type=int, default=150, metavar="N",
+                        help="speeds of the cold comparison sweep (default 150)")
+    parser.add_argument("--workers", default="auto",
+                        help="worker processes of the second sweep (default auto)")
     parser.add_argument("--json", default=None, metavar="FILE")
     args = parser.parse_args(argv)
 
@@ -92,13 +115,23 @@ def main(argv=None) -> int:
               f"{cmp['policy_unchanged']['ms_per_speed']:.1f} ms/speed, single-threaded "
               f"{cmp['policy_single']['ms_per_speed']:.1f} ms/speed "
               f"(x{cmp['speed_up']:.1f})")
-    run = _sweep(system, args.speeds, args.modes, args.max_rpm, progress=sys.stderr.isatty())
-    out["sweep"] = run
-    verdict = "meets" if run["seconds"] <= TARGET_S else "misses"
-    print(f"campbell: {run['speeds']} speeds in {run['seconds']:.1f} s, "
-          f"{run['ms_per_speed']:.1f} ms per speed ({run['method']} solves; lowest tracking "
-          f"MAC {run['min_tracking_mac']:.3f}); {verdict} the {TARGET_S:g} s target")
+    cold = _sweep(system, args.cold, args.modes, args.max_rpm, progress=False, warm=False)
+    print(f"cold (every speed by ARPACK from scratch): {args.cold} speeds, "
+          f"{cold['ms_per_speed']:.1f} ms per speed")
+    runs = [("serial", 1), (f"workers={args.workers}", _workers(args.workers, args.speeds))]
+    for label, workers in runs if runs[1][1] != 1 else runs[:1]:
+        run = _sweep(system, args.speeds, args.modes, args.max_rpm,
+                     progress=sys.stderr.isatty(), workers=workers)
+        verdict = "meets" if run["seconds"] <= TARGET_S else "misses"
+        print(f"campbell {label}: {run['speeds']} speeds in {run['seconds']:.1f} s, "
+              f"{run['ms_per_speed']:.1f} ms per speed (x{cold['ms_per_speed'] / run['ms_per_speed']:.2f}"
+              f" vs cold; {run['method']} solves; lowest tracking MAC "
+              f"{run['min_tracking_mac']:.3f}); {verdict} the {TARGET_S:g} s target")
+        out[label] = {k: v for k, v in run.items() if k != "eigenvalues"}
+        out[label]["speed_up_vs_cold"] = cold["ms_per_speed"] / run["ms_per_speed"]
+    out["cold"] = {k: v for k, v in cold.items() if k != "eigenvalues"}
     out["load_average_after"] = list(os.getloadavg())
+    print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     if args.json:
         with open(args.json, "w", encoding="utf-8") as fh:
             json.dump(out, fh, indent=2)

@@ -133,3 +133,23 @@ def test_bad_reference_harmonic_and_output_exit_2(tmp_path):
     assert list(tmp_path.iterdir()) == []
     line = one_error_line(run("campbell", "no-such-model", "--speeds", "0:1000:2"))
     assert "no-such-model" in line
+
+
+@pytest.mark.parametrize("value", ["0", "-2", "two", "1.5"])
+def test_workers_must_be_a_positive_integer_or_auto(value):
+    line = one_error_line(run("campbell", "saxena2017", "--speeds", SPEEDS, "--workers", value))
+    assert f"--workers {value}" in line
+
+
+def test_workers_give_the_serial_answer():
+    """Two worker processes (two blocks of speeds) print the same JSON as one process (the
+    frequencies to 6 digits: each block's first speed is solved cold there, warm here)."""
+    speeds = "0:60000:60"
+    one = json.loads(run("campbell", "saxena2017", "--speeds", speeds, "--workers", "1",
+                         "--json").stdout)
+    two = json.loads(run("campbell", "saxena2017", "--speeds", speeds, "--workers", "2",
+                         "--json").stdout)
+    f1 = [m["frequency_hz"] for m in one["modes"]]
+    f2 = [m["frequency_hz"] for m in two["modes"]]
+    np.testing.assert_allclose(f2, f1, rtol=1e-9)
+    assert one["critical_speeds"] == two["critical_speeds"]

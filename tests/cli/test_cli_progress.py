@@ -118,15 +118,17 @@ def test_reporter_helpers():
 
 
 def test_ctrl_c_exits_130_and_leaves_no_partial_file(tmp_path):
-    """SIGINT in the middle of a long Campbell sweep (1500 speeds, about a minute): exit
-    status 130 (128 + SIGINT), one line, and no --csv file or temporary file."""
+    """SIGINT in the middle of a long Campbell sweep (1500 speeds, about a minute, on worker
+    processes by default): exit status 130 (128 + SIGINT), one line, and no --csv file or
+    temporary file."""
     out = tmp_path / "campbell.csv"
     proc = subprocess.Popen(_geardyn("campbell", "two-stage-reducer", "--speeds", "0:3000:1500",
                                      "--csv", out),
                             cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             env=os.environ | NOW, text=True)
     first = proc.stderr.readline()  # the first progress line: the sweep is running
-    assert first.startswith("campbell: 1/1500"), first
+    # (per speed in one process, per block of 50 with worker processes: --workers auto)
+    assert first.startswith("campbell: ") and "/1500 speeds" in first, first
     time.sleep(0.2)
     proc.send_signal(signal.SIGINT)
     _, rest = proc.communicate(timeout=60)

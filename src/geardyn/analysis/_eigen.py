@@ -65,6 +65,10 @@ class Spectrum:
     residuals: tuple[float, float]  # (max|Phi^T A Psi - I|, max|Phi^T B Psi - Lambda| / max|lambda|)
     lu: Any = None  # SuperLU of K + sigma C + sigma^2 M (sparse path), reused for the residual
     accuracy: Accuracy | None = None  # eigen residual, error bound, biorthonormality
+    # consecutive cases of a sweep solved warm (from the previous case's modes) up to this one,
+    # and the factors the last of them used (._eigen_warm.RefineState)
+    warm_cases: int = 0
+    refine_state: Any = None
 
 
 # Above this many DOF the default shift is capped by the first-flexible-mode estimate and the
@@ -877,7 +881,8 @@ def sparse_left_vectors(mats: Matrices, N, kind, sigma, s, lu, k, lam, rigid_tol
 
 
 def solve(mats: Matrices, n_modes, method: str = "auto", *, shift=None, target_hz=None,
-          rigid_tol: float = 1e-3, rigid: np.ndarray | None = None) -> Spectrum:
+          rigid_tol: float = 1e-3, rigid: np.ndarray | None = None,
+          warm: Spectrum | None = None) -> Spectrum:
     """Rigid-body modes, then the lowest ``n_modes`` oscillatory modes (or all, ``n_modes=None``).
 
     "lowest" means smallest |lambda| (undamped natural frequency) for both paths; the sparse
@@ -890,7 +895,11 @@ def solve(mats: Matrices, n_modes, method: str = "auto", *, shift=None, target_h
 
     ``rigid``: an M-orthonormal basis of null(K) known already (e.g. from the previous case
     of a sweep whose K has the same null space); the rigid-body search is then skipped.
-    """
+    ``warm``: the spectrum of the previous case of a sweep; on the sparse path each of its
+    modes is refined at the new matrices (:mod:`._eigen_warm`), and the cold ARPACK runs are
+    made only when that fails, its result fails the accuracy checks, or every _COLD_EVERY
+    cases.
+        """
     s = default_shift(mats) if shift is None else float(shift)
     if not (np.isfinite(s) and s > 0):
         raise AnalysisError(f"shift={shift!r}: must be a positive finite number in rad/s")
@@ -914,6 +923,11 @@ def solve(mats: Matrices, n_modes, method: str = "auto", *, shift=None, target_h
                        mats.c_symmetric and symmetric_k)
     tried = []
     if method == "sparse":
+        if warm is not None and target_hz is None:
+            warmed = _warm_spectrum(problem, warm)
+            if warmed is not None and warmed[0][-1].failure() is None:
+                return _spectrum(problem, warmed[0], cinv, "sparse",
+                                 warm=(warm.warm_cases + 1, warmed[1]))
         found = _sparse_spectrum(problem)
         tried.append("the sparse solve")
         if found is not None and found[-1].failure() is None:
@@ -978,6 +992,25 @@ def _sparse_spectrum(p: _Problem):
     return lam, U, V, lu, sigma, False, acc
 
 
+def _warm_spectrum(p: _Problem, warm: Spectrum):
+    """The sparse path's (lam, U, V, lu, sigma, complete, accuracy) from the modes of
+    ``warm``, each refined at the new matrices (see :mod:`._eigen_warm`), or None."""
+    from ._eigen_warm import _COLD_EVERY, refine_spectrum
+
+    mats = p.mats
+    if warm.method != "sparse" or warm.U.shape[0] != mats.n or warm.warm_cases >= _COLD_EVERY \
+            or int(np.sum(warm.lam.imag > 0)) != p.n_modes or warm.rigid_kind != p.kind:
+        return None
+    found = refine_spectrum(mats, warm.lam, warm.U, warm.V, p.symmetric, warm.refine_state)
+    if found is None:
+        return None
+    lam, U, V, state = found
+    order = np.argsort(np.abs(lam + p.s), kind="stable")  # the cold path's order (_split)
+    state = state.reordered(order)
+    lam, U, V, acc = _finish(p, lam[order], U[:, order], V[:, order])
+    return (lam, U, V, None, -p.s, False, acc), state
+
+
 def _dense_spectrum(p: _Problem):
     """(lam, U, V, None, sigma, complete, accuracy) of the dense path."""
     lam, U, V = dense_modes(p.mats, p.N, p.kind, p.s, p.rigid_tol, p.symmetric_k, p.symmetric)
@@ -1003,8 +1036,9 @@ def _dense_spectrum(p: _Problem):
     return lam, U, V, None, -p.s, complete, acc
 
 
-def _spectrum(p: _Problem, found, cinv, method: str) -> Spectrum:
+def _spectrum(p: _Problem, found, cinv, method: str, warm=(0, None)) -> Spectrum:
     lam, U, V, lu, sigma, complete, acc = found
     return Spectrum(lam=lam, U=U, V=V, rigid=p.N, rigid_kind=p.kind, rigid_cinv=cinv,
                     shift=sigma, method=method, complete=complete,
-                    residuals=acc.biorthonormality, lu=lu, accuracy=acc)
+                    residuals=acc.biorthonormality, lu=lu, accuracy=acc,
+                    warm_cases=warm[0], refine_state=warm[1])

@@ -83,8 +83,9 @@ from geardyn._progress import check_progress, reporter
 from geardyn.assembly import shaft_speed_ratios
 from geardyn.results import ResultMixin, XVar, rpm_to_rad_s
 
+from ._campbell_sweep import solve_speeds, worker_count
 from ._threads import small_problem_blas
-from .errors import AnalysisError, TooFewModesError
+from .errors import AnalysisError
 
 __all__ = ["campbell", "CampbellResult", "CriticalSpeed", "shaft_speed_ratios", "WHIRL_LABELS"]
 
@@ -483,7 +484,8 @@ def _check_options(n_modes, extra_modes, whirl_tol, progress) -> tuple[int, int]
 def campbell(system, speeds_rpm, n_modes: int = 12, *, reference_shaft: str | None = None,
              speed_ratios: Mapping[str, float] | None = None, extra_modes: int | None = None,
              method: str = "auto", whirl_tol: float = 0.1,
-             progress: bool | Callable[[int, int, str], Any] | None = None) -> CampbellResult:
+             progress: bool | Callable[[int, int, str], Any] | None = None,
+             workers: int | str = 1) -> CampbellResult:
     """Campbell diagram of ``system``: ``n_modes`` branches tracked over ``speeds_rpm``.
 
     Parameters
@@ -508,12 +510,19 @@ def campbell(system, speeds_rpm, n_modes: int = 12, *, reference_shaft: str | No
         True: a progress bar with the time left on standard error (plain lines when it is
         not a terminal); a callable is called after every speed; None or False (default):
         nothing (see :mod:`geardyn._progress`).
+    workers : int or "auto"
+        Processes that solve the speeds (default 1: this process).  With more, blocks of
+        consecutive speeds are solved in worker processes and tracked here afterwards; the
+        result equals the serial one to round-off (see
+        :mod:`geardyn.analysis._campbell_sweep`).  "auto": up to 4, one per CPU, for sweeps
+        of 400 speeds or more, else 1.  Scripts that use workers > 1 need the usual
+        ``if __name__ == "__main__":`` guard (the workers are started by "spawn").
 
     Returns a :class:`CampbellResult`; frequencies in Hz, speeds in rpm.
     """
     from geardyn.operators import LinearModel, as_linear_model
 
-    from .modal import frequency_fields, modal
+    from .modal import frequency_fields
 
     n = _check_speeds(speeds_rpm)
     n_req, extra_modes = _check_options(n_modes, extra_modes, whirl_tol, progress)
@@ -533,38 +542,16 @@ def campbell(system, speeds_rpm, n_modes: int = 12, *, reference_shaft: str | No
     lat = _lateral_pairs(assembled.dof_map, assembled.M, ratios)
     M = assembled.M
 
-    n_pool = n_req + int(extra_modes)
-    previous = None
-
-    def solve(rpm):
-        # K and M do not depend on the speed, so neither do the default shift nor the
-        # rigid-body basis: both are taken from the previous speed's result (the same values
-        # a fresh call would compute; `reuse` checks that K's null space is the same).
-        nonlocal n_pool, previous
-        shift = None if previous is None else -float(np.real(previous.shift))
-        while True:
-            try:
-                previous = modal(effective, n_pool, speed=float(rpm) * _RPM, method=method,
-                                 shift=shift, reuse=previous)
-                return previous
-            except TooFewModesError:
-                if n_pool > n_req:
-                    n_pool = n_req  # a small model: no spare modes to pool
-                    continue
-                raise
-
+    n_workers = worker_count(workers, n.size)
     track = _Tracking(n.size, n_req, M, lat)
     # the tracking's small products (MAC, assignment) as the solves: single-threaded BLAS
     # (see ._threads: threaded BLAS on a busy 2-core machine made every speed 6x slower)
     with small_problem_blas(2 * assembled.n_dof), \
             reporter(progress, "campbell", "speeds") as report:
-        for k, rpm in enumerate(n):
-            res = solve(rpm)
-            if res.right_vectors.shape[1] < n_req:
-                raise AnalysisError(f"at {rpm:g} rpm only {res.right_vectors.shape[1]} modes "
-                                    f"were found; n_modes={n_req} is too many")
+        modes = solve_speeds(effective, n, n_req + int(extra_modes), n_req, method, n_workers,
+                             lambda done, total: report(done, total, f"{n[done - 1]:g} rpm"))
+        for k, res in enumerate(modes):
             track.step(k, res)
-            report(k + 1, n.size, f"{rpm:g} rpm")
     lam, windex, lshare, macs, motion = (track.lam, track.windex, track.lshare, track.macs,
                                          track.motion)
 
@@ -580,5 +567,5 @@ def campbell(system, speeds_rpm, n_modes: int = 12, *, reference_shaft: str | No
         shaft_speed_ratios=ratios,
         reference_shaft=reference_shaft,
         whirl_tol=float(whirl_tol),
-        method=res.method,
+        method=modes[-1].method,
     )

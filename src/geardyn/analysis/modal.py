@@ -414,8 +414,10 @@ def modal(system, n_modes: int | str = 12, *, speed: float | None = None, method
         ``modal(model.at(k_mesh=k), 12, reuse=previous)``).  What does not change between the
         cases is taken from it instead of recomputed: the rigid-body basis, when
         :meth:`geardyn.operators.LinearModel.same_null_space_as` proves that K has the same
-        null space (otherwise it is searched for again).  The result is the one a fresh call
-        gives, to round-off.
+        null space (otherwise it is searched for again); and on the sparse path its modes
+        start the eigen-solve (a block Krylov search, :mod:`geardyn.analysis._eigen_warm`,
+        with ARPACK as the fallback).  The result is the one a fresh call gives, to round-off,
+        and passes the same accuracy checks.
 
     Overdamped (real) eigenvalues found among the lowest are returned in
     ``overdamped_eigenvalues``; if fewer than ``n_modes`` oscillatory modes exist the call fails.
@@ -432,7 +434,8 @@ def modal(system, n_modes: int | str = 12, *, speed: float | None = None, method
     rigid = _reusable_rigid_modes(reuse, mats)
     with small_problem_blas(2 * mats.n):
         sp = _eigen.solve(mats, n_req, method, shift=shift, target_hz=target_hz,
-                          rigid_tol=rigid_tol, rigid=rigid)
+                          rigid_tol=rigid_tol, rigid=rigid,
+                          warm=None if reuse is None else reuse.spectrum)
         return result_from_spectrum(sp, mats)
 
 

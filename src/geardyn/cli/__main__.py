@@ -2,4 +2,6 @@
 
 from geardyn.cli import main
 
-main()  # pragma: no cover
+# guarded: worker processes started by "spawn" (campbell --workers) import this module again
+if __name__ == "__main__":  # pragma: no cover
+    main()

@@ -27,6 +27,19 @@ from geardyn.cli._common import (
 from geardyn.cli._errors import InputError
 
 
+def _parse_workers(text: str):
+    """--workers: "auto" or an integer >= 1."""
+    if text == "auto":
+        return text
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise InputError(f"--workers {text}: expected an integer >= 1 or auto")
+    return value
+
+
 def _parse_speeds(text: str):
     """START:STOP:COUNT [rpm] -> evenly spaced speeds."""
     return _parse_range(text, "--speeds", "rpm", MAX_SPEEDS,
@@ -52,6 +65,10 @@ def _parse_speeds(text: str):
                    "frequency (from the gears' teeth) is drawn and checked anyway.")
 @click.option("--shaft-order", "shaft_harmonics", type=click.IntRange(1, 10), multiple=True,
               metavar="K", help="Also draw K x the speed of every shaft (repeatable).")
+@click.option("--workers", "workers", default="auto", metavar="N|auto", show_default=True,
+              callback=lambda ctx, param, value: _parse_workers(value),
+              help="Processes that solve the speeds: an integer >= 1, or auto (one per CPU, "
+                   "up to 4, for 400 speeds or more; else 1). The result is the same.")
 @output_options(csv="Write one row per speed and branch: speed_rpm, mode, frequency_hz, "
                     "damping_ratio, whirl, whirl_index (the keys of CampbellResult.to_dict).",
                 plot="Plot the Campbell diagram to an image",
@@ -59,7 +76,7 @@ def _parse_speeds(text: str):
                      "[{mode, frequency_hz, damping_ratio, whirl}], critical_speeds}.")
 @set_option
 def campbell(model, speeds_text, n_modes, reference_shaft, harmonics, shaft_harmonics,
-             csv_path, plot_path, as_json, quiet, sets):
+             workers, csv_path, plot_path, as_json, quiet, sets):
     """Campbell diagram of MODEL: damped frequencies [Hz] of the tracked modes against the
     reference shaft speed [rpm], their whirl (forward/backward/none) and the critical
     speeds where a branch crosses H x shaft speed."""
@@ -75,7 +92,7 @@ def campbell(model, speeds_text, n_modes, reference_shaft, harmonics, shaft_harm
     mf = _load(model, sets)
     orders = _orders(mf.system, reference_shaft, harmonics, shaft_harmonics)
     res = campbell_sweep(mf.system, speeds, n_modes, reference_shaft=reference_shaft,
-                         progress=progress_of(quiet))
+                         progress=progress_of(quiet), workers=workers)
     lines = list(harmonics) + [o.order for o in orders
                                if not any(math.isclose(o.order, h) for h in harmonics)]
     crit = [c for h in lines for c in res.critical_speeds(h)]

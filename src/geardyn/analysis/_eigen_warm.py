@@ -1,0 +1,266 @@
+"""Warm-started eigen-solve for sweeps: each mode of the previous case refined by shift-invert
+at its own eigenvalue.
+
+In a sweep (the speeds of a Campbell diagram) the modes of one case differ little from those of
+the case before.  The cold sparse path (:func:`geardyn.analysis._eigen.sparse_modes`) runs
+ARPACK twice per case, for the right and for the left vectors, from a fixed start vector:
+about two hundred applications of the shift-invert operator, most of the time of a small
+model's Campbell diagram.  Here every mode r of the previous case, with eigenvalue tau_r and
+vectors (u_r, v_r), is refined on its own:
+
+* one complex sparse LU of P(tau_r) = K + tau_r C + tau_r^2 M (the sparsity pattern and its
+  alignment are computed once per case, :class:`PencilPattern`);
+* residual inverse iteration (Neumaier 1985, "Residual inverse iteration for the nonlinear
+  eigenvalue problem") with that one LU: u <- u - P(tau)^-1 P(lambda) u and
+  v <- v - P(tau)^-T P(lambda)^T v, normalised, which converges to the exact eigenvector of
+  the eigenvalue nearest tau, linearly with a rate of order |lambda_r - tau| (plain inverse
+  iteration u <- P(tau)^-1 P'(tau) u would converge to a vector that is only a first-order
+  approximation of it, with backward errors stuck near 1e-10);
+* the eigenvalue from the two-sided Rayleigh functional: the root of v^T P(lambda) u = 0
+  nearest the current one.
+
+The iteration converges with the LU of a nearby matrix too (only more slowly: its fixed point
+is P(lambda) u = 0 of the *new* matrices whatever the LU), so a mode's factor is kept for the
+next case while the mode converges in at most _REUSE_STEPS steps.
+
+A mode is accepted when the backward errors of u and v, computed with the full matrices, are
+below _WARM_TOL.  The case is accepted only when every mode converged, no two modes converged
+to the same eigenvalue, and every eigenvalue moved by less than _MOVE_FRACTION of the distance
+from tau_r to its nearest neighbour (so modes cannot have swapped).  Otherwise, and at least
+every _COLD_EVERY cases (so that a mode that enters the wanted set from outside is found, as the
+cold path would find it), the caller solves the case cold.  Whatever the path, the modes then
+pass the same accuracy checks as every other result (:func:`geardyn.analysis._eigen._finish`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+# Backward error (||P(lambda) u|| over the size of the terms acting on u) below which a refined
+# mode is accepted: far below the accuracy threshold (1e-8), so that a warm result equals a
+# cold one (whose pairs have ~1e-16) to ~1e-11 relative.
+_WARM_TOL = 1e-11
+# Residual inverse iteration steps per mode before the case is given to the cold path.
+_MAX_STEPS = 8
+# A mode may move by at most this fraction of the distance from its start to its nearest
+# neighbour; more, and it may have been caught by the neighbour's eigenvalue.
+_MOVE_FRACTION = 0.25
+# At least every this many consecutive warm cases, one is solved cold.
+_COLD_EVERY = 16
+# A mode's factor is kept for the next case when the mode converged in at most this many steps.
+_REUSE_STEPS = 3
+# Relative change of a vector's direction in a step below which its backward error is computed
+# (the change is of the order of the vector's error, so bigger ones cannot have reached
+# _WARM_TOL).
+_CORRECTION_TOL = 1e-8
+
+
+class PencilPattern:
+    """The union sparsity pattern of M, C, K (CSC) with each matrix's entries aligned on it,
+    so that P(tau) = K + tau C + tau^2 M is one vector operation per eigenvalue."""
+
+    def __init__(self, M, C, K):
+        from scipy import sparse
+
+        union = (abs(M) + abs(C) + abs(K)).tocsc()
+        union.sum_duplicates()
+        union.sort_indices()
+        self.n = union.shape[0]
+        self.indices, self.indptr = union.indices, union.indptr
+        cols = np.repeat(np.arange(self.n), np.diff(union.indptr))
+        keys = cols.astype(np.int64) * self.n + union.indices
+        self.parts = []
+        for X in (M, C, K):
+            X = sparse.coo_matrix(X)
+            at = np.searchsorted(keys, X.col.astype(np.int64) * self.n + X.row)
+            data = np.zeros(keys.size)
+            np.add.at(data, at, X.data)
+            self.parts.append(data)
+        self._template = sparse.csc_matrix(
+            (np.zeros(keys.size, dtype=complex), self.indices, self.indptr),
+            shape=(self.n, self.n))
+
+    def at(self, tau: complex):
+        """P(tau) as a complex CSC matrix."""
+        m, c, k = self.parts
+        A = self._template.copy()
+        A.data = k + tau * c + (tau * tau) * m
+        return A
+
+
+class _Pencil:
+    """M, C, K of a case with their transposes and entrywise absolute values, formed once
+    for the many residuals of a refinement; the backward error is the local one of
+    :mod:`geardyn.analysis._accuracy` (eta~ there)."""
+
+    def __init__(self, mats):
+        self._terms = {False: (mats.M, mats.C, mats.K)}
+        self._abs = {}
+
+    def terms(self, transpose: bool):
+        """(M, C, K), or (M, C^T, K^T) (M is symmetric)."""
+        if transpose not in self._terms:
+            M, C, K = self._terms[False]
+            self._terms[True] = (M, C.T.tocsr(), K.T.tocsr())
+        return self._terms[transpose]
+
+    def residual(self, lam, X, transpose: bool = False) -> np.ndarray:
+        """P(lam_r) x_r per column (P^T with ``transpose``)."""
+        M, C, K = self.terms(transpose)
+        return (lam ** 2)[None, :] * np.asarray(M @ X) + lam[None, :] * np.asarray(C @ X) \
+            + np.asarray(K @ X)
+
+    def backward_errors(self, lam, X, transpose: bool = False) -> np.ndarray:
+        """Per column ||P(lam) x|| / ||(|lam|^2 |M| + |lam| |C| + |K|) |x|||; inf where not
+        finite."""
+        if transpose not in self._abs:
+            self._abs[transpose] = tuple(abs(T) for T in self.terms(transpose))
+        aM, aC, aK = self._abs[transpose]
+        A, al = np.abs(X), np.abs(lam)[None, :]
+        with np.errstate(all="ignore"):
+            S = al ** 2 * np.asarray(aM @ A) + al * np.asarray(aC @ A) + np.asarray(aK @ A)
+            eta = np.linalg.norm(self.residual(lam, X, transpose), axis=0) \
+                / np.linalg.norm(S, axis=0)
+        return np.where(np.isfinite(eta), eta, np.inf)
+
+
+def _rayleigh(terms, lam, U, V) -> np.ndarray:
+    """Per column, the root of v^T P(x) u = 0 nearest ``lam`` (the two-sided Rayleigh
+    functional); ``lam`` where v^T M u = 0."""
+    M, C, K = terms.terms(False)
+    a = np.sum(V * np.asarray(M @ U), axis=0)
+    b = np.sum(V * np.asarray(C @ U), axis=0)
+    c = np.sum(V * np.asarray(K @ U), axis=0)
+    with np.errstate(all="ignore"):
+        disc = np.sqrt(b * b - 4 * a * c + 0j)
+        roots = np.stack([(-b + disc) / (2 * a), (-b - disc) / (2 * a)])
+    pick = np.argmin(np.abs(roots - lam[None, :]), axis=0)
+    out = roots[pick, np.arange(lam.size)]
+    return np.where((a != 0) & np.isfinite(out), out, lam)
+
+
+def _factors(mats, tau: np.ndarray, previous):
+    """SuperLU of P(tau_r) for each mode: the previous case's factor where that mode
+    converged in at most _REUSE_STEPS steps (residual inverse iteration converges with the LU
+    of a nearby matrix too, only slower), else a new one; None when one is exactly singular
+    (tau is an eigenvalue to the last digit: the cold path takes the case)."""
+    from scipy.sparse.linalg import splu
+
+    lus = list(previous.lus) if previous is not None else [None] * tau.size
+    steps = previous.steps if previous is not None else np.full(tau.size, _MAX_STEPS)
+    pattern = None
+    for r in range(tau.size):
+        if lus[r] is not None and steps[r] <= _REUSE_STEPS:
+            continue
+        if pattern is None:
+            pattern = PencilPattern(mats.M, mats.C, mats.K)
+        try:
+            lus[r] = splu(pattern.at(tau[r]), permc_spec="MMD_AT_PLUS_A")
+        except RuntimeError:
+            return None
+    return lus
+
+
+@dataclass(frozen=True)
+class RefineState:
+    """What a refined case hands to the next one: the factors it used and how many steps each
+    mode took with them."""
+
+    lus: tuple
+    steps: np.ndarray
+
+    def reordered(self, order: np.ndarray) -> "RefineState":
+        """The same state with its modes in ``order``."""
+        return RefineState(tuple(self.lus[i] for i in order), self.steps[order])
+
+
+def refine_spectrum(mats, lam0, U0, V0, symmetric: bool, previous: RefineState | None = None):
+    """(lam, U, V, state) of every mode of a previous case refined at the new matrices by
+    residual inverse iteration (module docstring), or None when any mode fails to converge
+    within _MAX_STEPS or the modes may have swapped.
+
+    Parameters
+    ----------
+    mats : geardyn.analysis._inputs.Matrices
+        M, C, K of the new case.
+    lam0, U0, V0 : ndarray
+        The previous case's eigenvalues (m,) [rad/s] and right and left vectors (n, m).
+    symmetric : bool
+        The pencil is symmetric (left vectors = right vectors).
+    previous : RefineState, optional
+        The state returned with the previous case, when it was refined too.
+    """
+    lam = np.array(lam0, dtype=complex)
+    real = lam.imag == 0
+    U = U0.astype(complex) / np.linalg.norm(U0, axis=0)
+    V = V0.astype(complex) / np.linalg.norm(V0, axis=0)
+    lus = _factors(mats, lam, previous)
+    if lus is None:
+        return None
+    terms = _Pencil(mats)
+    if symmetric:
+        V = U
+    steps = np.zeros(lam.size, dtype=int)
+    todo = np.arange(lam.size)
+    while todo.size and steps[todo[0]] < _MAX_STEPS:
+        lam[todo], small = _step(terms, lus, lam[todo], U, V, todo, symmetric, real[todo])
+        steps[todo] += 1
+        if not np.all(np.isfinite(lam[todo])):
+            return None
+        done = todo[small]
+        ok = terms.backward_errors(lam[done], U[:, done]) <= _WARM_TOL
+        if not symmetric:
+            ok &= terms.backward_errors(lam[done], V[:, done], True) <= _WARM_TOL
+        todo = np.setdiff1d(todo, done[ok])
+    if todo.size or _moved_too_far(np.asarray(lam0, dtype=complex), lam):
+        return None
+    U[:, real], V[:, real] = _real_phase(U[:, real]), _real_phase(V[:, real])
+    return lam, U, (U if symmetric else V), RefineState(tuple(lus), steps)
+
+
+def _step(terms, lus, lam, U, V, cols, symmetric, real):
+    """One residual inverse iteration step of the modes ``cols`` (U, V updated in place):
+    their new eigenvalues, and whether each vector's direction changed by less than
+    _CORRECTION_TOL (only then can its backward error have reached _WARM_TOL)."""
+    small = _correct(lus, U, cols, terms.residual(lam, U[:, cols]), "N")
+    if not symmetric:
+        small &= _correct(lus, V, cols, terms.residual(lam, V[:, cols], True), "T")
+    lam = _rayleigh(terms, lam, U[:, cols], V[:, cols])
+    return np.where(real, lam.real + 0j, lam), small
+
+
+def _correct(lus, X, cols, R, trans: str) -> np.ndarray:
+    """x <- (x - P(tau)^-1 r) / norm for the columns ``cols`` of X (in place), each with its
+    own factor; whether each direction changed by less than _CORRECTION_TOL."""
+    D = np.empty(R.shape, dtype=complex)
+    for j, c in enumerate(cols):
+        D[:, j] = lus[c].solve(R[:, j], trans=trans)
+    Xc = X[:, cols]
+    along = np.sum(Xc.conj() * D, axis=0)
+    change = np.linalg.norm(D - Xc * along[None, :], axis=0) / np.maximum(np.abs(1 - along),
+                                                                          1e-300)
+    Xc = Xc - D
+    X[:, cols] = Xc / np.linalg.norm(Xc, axis=0)
+    return change <= _CORRECTION_TOL
+
+
+def _real_phase(X: np.ndarray) -> np.ndarray:
+    """Real vectors of real eigenvalues from complex ones (each column's phase taken off)."""
+    if X.shape[1] == 0:
+        return X
+    big = X[np.argmax(np.abs(X), axis=0), np.arange(X.shape[1])]
+    return (X * (np.abs(big) / big)[None, :]).real.astype(complex)
+
+
+def _moved_too_far(tau: np.ndarray, lam: np.ndarray) -> bool:
+    """Some eigenvalue moved by more than _MOVE_FRACTION of its start's distance to the
+    nearest other start (their conjugates included), or two converged to one value."""
+    starts = np.concatenate([tau, tau.conj()])
+    for r in range(tau.size):
+        others = np.delete(starts, [r, r + tau.size])  # itself and its own conjugate
+        gap = np.min(np.abs(others - tau[r])) if others.size else np.inf
+        if not abs(lam[r] - tau[r]) < _MOVE_FRACTION * gap:
+            return True
+    return False

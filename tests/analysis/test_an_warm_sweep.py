@@ -1,0 +1,93 @@
+"""Warm-started sweeps (modal(..., reuse=previous), analysis._eigen_warm) and Campbell diagrams
+solved in worker processes (analysis._campbell_sweep).
+
+The reference in every test is the cold solve of the same matrices (ARPACK shift-invert from a
+fixed start vector, then the same accuracy checks): an independent computation of the same
+eigenpairs, by another algorithm.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import geardyn
+from geardyn.analysis import AnalysisError
+from geardyn.analysis._eigen_warm import _COLD_EVERY
+from geardyn.analysis.campbell import campbell
+from geardyn.assembly import assemble
+
+RPM = 2 * np.pi / 60
+
+
+@pytest.fixture(scope="module")
+def reducer():
+    """The packaged 23/61 x 25/73 reducer: tabulated, cross-coupled bearings (a non-symmetric
+    K that changes with speed) and gyroscopic C."""
+    return assemble(geardyn.examples.two_stage_reducer())
+
+
+def _chain(model, speeds_rpm, n_modes=18):
+    out, previous = [], None
+    for rpm in speeds_rpm:
+        previous = geardyn.modal(model, n_modes, speed=rpm * RPM, reuse=previous)
+        out.append(previous)
+    return out
+
+
+def test_warm_chain_equals_cold_solves_on_a_non_symmetric_model(reducer):
+    """2 rpm steps at 400-440 rpm: most cases are refined warm, and every one equals the cold
+    solve of its own speed (eigenvalues to 1e-10, the vectors' MAC to 1 - 1e-10), with backward
+    errors at the cold path's level."""
+    speeds = 400.0 + 2.0 * np.arange(21)
+    chain = _chain(reducer, speeds)
+    warm = [r.spectrum.warm_cases > 0 for r in chain]
+    assert sum(warm) >= 15  # the first is cold; the 17th is cold by rule
+    for rpm, res in zip(speeds, chain):
+        fresh = geardyn.modal(reducer, 18, speed=rpm * RPM)
+        np.testing.assert_allclose(res.eigenvalues, fresh.eigenvalues, rtol=1e-10)
+        a, b = res.right_vectors, fresh.right_vectors
+        mac = np.abs(np.sum(a.conj() * b, axis=0)) ** 2 / (
+            np.sum(np.abs(a) ** 2, axis=0) * np.sum(np.abs(b) ** 2, axis=0))
+        assert mac.min() > 1 - 1e-10
+        assert res.eigen_residual < 1e-10
+        assert max(res.biorthonormality_residuals) < 1e-8
+
+
+def test_a_cold_solve_at_least_every_cold_every_cases(reducer):
+    """The rule that lets a mode entering the wanted set from outside be found: after
+    _COLD_EVERY warm cases the next one is solved cold (warm_cases starts again from 0)."""
+    counts = [r.spectrum.warm_cases for r in _chain(reducer, 1000.0 + np.arange(_COLD_EVERY + 3))]
+    assert max(counts) == _COLD_EVERY
+    assert counts[counts.index(_COLD_EVERY) + 1] == 0
+
+
+def test_degenerate_pairs_at_rest_fall_back_to_cold_and_stay_right():
+    """At 0 rpm the Jeffcott-like rotor's y and z modes are equal pairs whose basis the solver
+    picks arbitrarily; a small speed splits them and turns their vectors into whirling
+    combinations: refining them one by one would let both members of a pair converge to one
+    eigenvalue.  The warm path refuses (the moves exceed a quarter of the pair's gap) and the
+    cold solve answers; the result equals a fresh solve (1e-10)."""
+    system = geardyn.examples.saxena2017()
+    model = assemble(system)
+    chain = _chain(model, [0.0, 1.0, 2.0], n_modes=12)
+    assert [r.spectrum.warm_cases for r in chain] == [0, 0, 0]
+    for rpm, res in zip([0.0, 1.0, 2.0], chain):
+        fresh = geardyn.modal(model, 12, speed=rpm * RPM)
+        np.testing.assert_allclose(res.eigenvalues, fresh.eigenvalues, rtol=1e-10)
+
+
+def test_campbell_in_two_worker_processes_equals_the_serial_sweep(reducer):
+    """60 speeds = two blocks of the worker split: the same branches as the serial sweep
+    (each block's first speed is solved cold there, warm here: round-off apart)."""
+    speeds = np.linspace(0.0, 1200.0, 60)
+    serial = campbell(geardyn.examples.two_stage_reducer(), speeds, 6)
+    parallel = campbell(geardyn.examples.two_stage_reducer(), speeds, 6, workers=2)
+    np.testing.assert_allclose(parallel.eigenvalues, serial.eigenvalues, rtol=1e-10)
+    np.testing.assert_array_equal(parallel.whirl, serial.whirl)
+
+
+@pytest.mark.parametrize("workers", [0, -1, 1.5, "many", True])
+def test_bad_worker_counts_are_refused(workers):
+    with pytest.raises(AnalysisError, match="workers="):
+        campbell(geardyn.examples.saxena2017(), [0.0, 100.0], 4, workers=workers)
