@@ -1005,7 +1005,7 @@ def _warm_spectrum(p: _Problem, warm: Spectrum):
     if found is None:
         return None
     lam, U, V, state = found
-    order = np.argsort(np.abs(lam + p.s), kind="stable")  # the cold path's order (_split)
+    order = np.argsort(np.abs(lam), kind="stable")  # the cold path's order (_split)
     state = state.reordered(order)
     lam, U, V, acc = _finish(p, lam[order], U[:, order], V[:, order])
     return (lam, U, V, None, -p.s, False, acc), state
