@@ -275,3 +275,26 @@ def test_cost_model_choices():
     assert _frf_choice.ranked(_frf_choice.costs(850, 2000, 1, 1, 212, 2.0))[-1] == "modal"
     # one frequency: one LU is the whole direct solve
     assert _frf_choice.ranked(_frf_choice.costs(10250, 1, 1, 1, 30, 2.0))[0] == "direct"
+
+
+def test_massless_dofs_refused_by_reduced_and_modal_auto_goes_direct():
+    """A spring chain with two massless DOFs: the mass-orthonormal basis cannot hold their
+    motion, so the reduced model misses the full solve at its checks and refuses; the modal
+    solve refuses the singular mass too; the default ends at the direct solve, which is the
+    reference (np.linalg.solve of the 8 x 8 dynamic stiffness, written out here)."""
+    from geardyn.assembly import AssembledSystem
+
+    n = 8
+    K = 1e6 * (2 * np.eye(n) - np.eye(n, k=1) - np.eye(n, k=-1))
+    M = np.diag([1.0, 0.0, 1.0, 1.0, 0.0, 1.0, 1.0, 1.0])
+    C = 1e-4 * K
+    system = AssembledSystem.from_matrices(M, C, K)
+    f = np.linspace(1.0, 300.0, 200)
+    with pytest.raises(ReductionError):
+        geardyn.frf(system, f, ("a", 0, "y"), ("a", 4, "y"), method="reduced")
+    res = geardyn.frf(system, f, ("a", 0, "y"), ("a", 4, "y"))
+    assert res.method == "direct" and "reduced refused" in res.method_choice
+    w = 2 * np.pi * f
+    ref = np.array([np.linalg.solve(K - wk**2 * M + 1j * wk * C, np.eye(n)[:, 0])[4]
+                    for wk in w])
+    assert np.abs(res.H[:, 0, 0] - ref).max() <= 1e-10 * np.abs(ref).max()

@@ -129,7 +129,13 @@ class _Reduced:
         from scipy.linalg import eigh, schur
 
         Kr, Cr, Mr = (V.T @ np.asarray(X @ V) for X in (mats.K, mats.C, mats.M))
-        lam2, Phi = eigh(0.5 * (Kr + Kr.T), 0.5 * (Mr + Mr.T))  # Mr = I up to rounding
+        try:
+            lam2, Phi = eigh(0.5 * (Kr + Kr.T), 0.5 * (Mr + Mr.T))  # Mr = I up to rounding
+        except np.linalg.LinAlgError:
+            raise ReductionError(
+                "reduced FRF refused: the projected mass matrix is not positive definite "
+                "(massless DOFs?); use method='direct'", field="system.M",
+                rule="must be positive definite on the Krylov basis") from None
         om = np.maximum(np.sqrt(np.abs(lam2)), w_floor)
         Kt, Ct = Phi.T @ Kr @ Phi, Phi.T @ Cr @ Phi
         # Rigid-body modes of the basis: their stiffness is rounding, eps |K| |V|^2, which at
