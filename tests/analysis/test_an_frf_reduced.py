@@ -298,3 +298,19 @@ def test_massless_dofs_refused_by_reduced_and_modal_auto_goes_direct():
     ref = np.array([np.linalg.solve(K - wk**2 * M + 1j * wk * C, np.eye(n)[:, 0])[4]
                     for wk in w])
     assert np.abs(res.H[:, 0, 0] - ref).max() <= 1e-10 * np.abs(ref).max()
+
+
+def test_pairs_coupled_only_by_rounding_do_not_block_the_reduced_model(paper):
+    """Torsion (rx) and lateral z are uncoupled at rest on the paper's model: the z -> rx
+    pairs are rounding (7e-23 rad/N in the direct solve, ~1e-17 of the largest pair in the
+    reduced model).  Found by running the reduced method on random DOFs: it was refused
+    (estimated error 1.0, then 1.7e-5) for those pairs.  Now they are judged against 1e-9 of
+    the largest pair; the coupled pairs still match every mode's sum (dense) to 1e-6."""
+    ins = [("driven", 4, "rx"), ("driven", 0, "z")]
+    outs = [("driven", 4, "rx"), ("driven", 0, "z"), ("driven", 11, "rx")]
+    f = np.linspace(5.0, 6000.0, 600)
+    red = geardyn.frf(paper, f, ins, outs, method="reduced")
+    ref = geardyn.frf(paper, f, ins, outs, n_modes="all")
+    for o, i in [(0, 0), (1, 1), (2, 0)]:  # the coupled pairs
+        assert deviation(red.H[:, o:o + 1, i:i + 1], ref.H[:, o:o + 1, i:i + 1]) <= 1e-6
+    assert np.abs(red.H[:, 0, 1]).max() <= 1e-12 * np.abs(red.H[:, 0, 0]).max()

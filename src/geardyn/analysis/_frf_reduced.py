@@ -49,6 +49,8 @@ _MAX_POINTS = 96
 _CHECK_TRIES = 4  # candidate frequencies tried per check before giving up on a reliable one
 _RIGID_REL = 1e3 * np.finfo(float).eps  # omega^2 / omega_max^2 below this: rigid, to rounding
 _SCALE_FLOOR = 1e-8  # a pair's scale is at least this times the largest pair of its units
+_GLOBAL_FLOOR = 1e-9  # ... and this times the largest pair: the rounding of a reduced
+# model leaves ~1e-17 of it in a structurally zero pair (see _pair_scales)
 
 
 @dataclass(frozen=True)
@@ -169,12 +171,14 @@ class _Reduced:
 
 def _pair_scales(H: np.ndarray, units) -> np.ndarray:
     """max over frequency of |H| per pair, floored at _SCALE_FLOOR of its unit's largest pair
-    (a pair coupled only by rounding must not demand digits it does not have)."""
+    and at _GLOBAL_FLOOR of the largest pair of any unit: a pair coupled only by rounding
+    (7e-23 rad/N from z to torsion on the paper's model in the direct solve, 4e-18 in the
+    reduced model, beside 0.23 rad/(N m)) must not demand digits it does not have."""
     peak = np.abs(H).max(axis=0)
-    floor = np.zeros_like(peak)
+    floor = np.full_like(peak, _GLOBAL_FLOOR * peak.max())
     for u in {x for row in units for x in row}:
         mask = np.array([[x == u for x in row] for row in units])
-        floor[mask] = _SCALE_FLOOR * peak[mask].max()
+        floor[mask] = np.maximum(floor[mask], _SCALE_FLOOR * peak[mask].max())
     return np.maximum(np.maximum(peak, floor), np.finfo(float).tiny)
 
 
