@@ -304,7 +304,7 @@ def test_pairs_coupled_only_by_rounding_do_not_block_the_reduced_model(paper):
     """Torsion (rx) and lateral z are uncoupled at rest on the paper's model: the z -> rx
     pairs are rounding (7e-23 rad/N in the direct solve, ~1e-17 of the largest pair in the
     reduced model).  Found by running the reduced method on random DOFs: it was refused
-    (estimated error 1.0, then 1.7e-5) for those pairs.  Now they are judged against 1e-9 of
+    (estimated error 1.0, then 1.7e-5) for those pairs.  Now they are judged against 1e-7 of
     the largest pair; the coupled pairs still match every mode's sum (dense) to 1e-6."""
     ins = [("driven", 4, "rx"), ("driven", 0, "z")]
     outs = [("driven", 4, "rx"), ("driven", 0, "z"), ("driven", 11, "rx")]

@@ -44,13 +44,14 @@ DEFAULT_RTOL = 1e-6
 MIN_RTOL = 1e-12  # the projection and its checks are accurate to ~1e-13 at best
 MOMENTS = 3  # moments per point: a solve is ~ 1/7 of an LU, so several per LU are cheap
 _RANK_TOL = 1e-10  # M-norm of a new direction, relative: below it, rounding (see _extend)
+_RANK_TOL_CHECK = 1e-14  # the same for the moments at a frequency whose check failed
 _INITIAL_POINTS = 3
 _MAX_POINTS = 96
 _CHECK_TRIES = 4  # candidate frequencies tried per check before giving up on a reliable one
 _RIGID_REL = 1e3 * np.finfo(float).eps  # omega^2 / omega_max^2 below this: rigid, to rounding
 _SCALE_FLOOR = 1e-8  # a pair's scale is at least this times the largest pair of its units
-_GLOBAL_FLOOR = 1e-9  # ... and this times the largest pair: the rounding of a reduced
-# model leaves ~1e-17 of it in a structurally zero pair (see _pair_scales)
+_GLOBAL_FLOOR = 1e-7  # ... and this times the largest pair: rounding leaves 1e-17..5e-14
+# of it in a structurally zero pair (see _pair_scales), which must stay below rtol * floor
 
 
 @dataclass(frozen=True)
@@ -93,7 +94,7 @@ class _Factor:
         self.omega, self.Y = omega, np.hstack(Y)
 
 
-def _extend(V: np.ndarray, Z: np.ndarray, M) -> np.ndarray:
+def _extend(V: np.ndarray, Z: np.ndarray, M, tol: float = _RANK_TOL) -> np.ndarray:
     """V (M-orthonormal) with the new directions of the complex block Z (real and imaginary
     parts), M-orthonormal too.  The mass inner product, not the Euclidean one: it weighs
     translations and rotations physically and gives rough, stiff rounding directions little
@@ -108,7 +109,7 @@ def _extend(V: np.ndarray, Z: np.ndarray, M) -> np.ndarray:
             z = z - V @ (V.T @ (M @ z))
             z = z - sum(u * (u @ (M @ z)) for u in new) if new else z
         nrm = np.sqrt(z @ (M @ z))  # from the remainder itself: accurate however small
-        if nrm > _RANK_TOL:
+        if nrm > tol:
             new.append(z / nrm)
     return np.hstack([V, np.array(new).T]) if new else V
 
@@ -173,7 +174,10 @@ def _pair_scales(H: np.ndarray, units) -> np.ndarray:
     """max over frequency of |H| per pair, floored at _SCALE_FLOOR of its unit's largest pair
     and at _GLOBAL_FLOOR of the largest pair of any unit: a pair coupled only by rounding
     (7e-23 rad/N from z to torsion on the paper's model in the direct solve, 4e-18 in the
-    reduced model, beside 0.23 rad/(N m)) must not demand digits it does not have."""
+    reduced model, beside 0.23 rad/(N m); 3e-10 from ry to y in accelerance near the 675 Hz
+    mode, beside 7.3e3) must not demand digits it does not have.  A real coupling is far
+    above the floor (it scales like sqrt(|H_oo| |H_ii|)); below it a pair is judged in
+    absolute terms, rtol * _GLOBAL_FLOOR of the largest."""
     peak = np.abs(H).max(axis=0)
     floor = np.full_like(peak, _GLOBAL_FLOOR * peak.max())
     for u in {x for row in units for x in row}:
@@ -192,11 +196,14 @@ def _new_points(eps: np.ndarray, w: np.ndarray, points: list, rtol: float) -> li
     rtol, a new point at its largest estimate: adaptive bisection of the band."""
     edges = np.sort(points)
     cut = np.searchsorted(edges, w)
+    taken = np.isin(w, edges)  # a point already: its neighbour, not it, is the next one
     out = []
     for k in np.unique(cut):
-        idx = np.flatnonzero(cut == k)
+        idx = np.flatnonzero((cut == k) & ~taken)
+        if idx.size == 0:
+            continue
         j = idx[np.argmax(eps[idx])]
-        if eps[j] > rtol and not np.any(np.isclose(w[j], edges, rtol=1e-12, atol=0)):
+        if eps[j] > rtol:
             out.append(float(w[j]))
     return out
 
@@ -253,8 +260,10 @@ def reduced_frf(mats, w: np.ndarray, o: np.ndarray, i: np.ndarray, units, weight
             checked_hz += [c.omega / (2 * np.pi) for c, _ in checks]
             checked_err = max([0.0] + [e for _, e in checks])  # of the model as it is now
             new = [c.omega for c, e in checks if e > rtol]
-            if not new:
+            if not new and estimate <= rtol:
                 break
+            if not new:  # checks pass, estimate does not, and no frequency is left to add
+                raise _refusal(max(estimate, checked_err), rtol, len(points), V.shape[1])
             factors.update({c.omega: c for c, e in checks})  # their LUs become points
         if len(points) + len(new) > _MAX_POINTS:
             raise _refusal(max(estimate, checked_err), rtol, len(points), V.shape[1])
@@ -262,7 +271,9 @@ def reduced_frf(mats, w: np.ndarray, o: np.ndarray, i: np.ndarray, units, weight
         for p in new:
             if p not in factors:
                 factors[p] = _Factor(mats, p, B, moments)
-            V = _extend(V, factors[p].Y, mats.M)
+            # a failed check: even a remainder below _RANK_TOL matters there (a lightly
+            # damped resonance amplifies it: 4.6e-5 at the paper's 675 Hz mode)
+            V = _extend(V, factors[p].Y, mats.M, _RANK_TOL_CHECK if from_check else _RANK_TOL)
         points += [p for p in new if p not in points]
         if V.shape[1] == size:  # the basis already holds the new points' moments
             if from_check:  # ... and still misses the check: only rounding is left
