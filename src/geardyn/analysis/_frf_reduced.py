@@ -253,6 +253,7 @@ def reduced_frf(mats, w: np.ndarray, o: np.ndarray, i: np.ndarray, units, weight
     eps, estimate = np.zeros(w.size), 0.0  # no coarser model yet
     new = [0.5 * (a + b) for a, b in zip(points[:-1], points[1:])]
     checked_hz, checked_err = [], 0.0
+    interpolated = list(points)  # points whose moments entered the basis
     while True:
         from_check = not new
         if from_check:  # converged by the estimate: check against the full solve
@@ -271,9 +272,12 @@ def reduced_frf(mats, w: np.ndarray, o: np.ndarray, i: np.ndarray, units, weight
         for p in new:
             if p not in factors:
                 factors[p] = _Factor(mats, p, B, moments)
+            before = V.shape[1]
             # a failed check: even a remainder below _RANK_TOL matters there (a lightly
             # damped resonance amplifies it: 4.6e-5 at the paper's 675 Hz mode)
             V = _extend(V, factors[p].Y, mats.M, _RANK_TOL_CHECK if from_check else _RANK_TOL)
+            if V.shape[1] > before:
+                interpolated.append(p)
         points += [p for p in new if p not in points]
         if V.shape[1] == size:  # the basis already holds the new points' moments
             if from_check:  # ... and still misses the check: only rounding is left
@@ -282,6 +286,9 @@ def reduced_frf(mats, w: np.ndarray, o: np.ndarray, i: np.ndarray, units, weight
             continue
         H_new = evaluate(V)
         eps = _deviation(H, H_new, _pair_scales(H_new, units))
+        # where the new model interpolates, the change is the old model's error, not its
+        # own (the checks still see those frequencies)
+        eps[np.isin(w, interpolated)] = 0.0
         estimate, H = float(eps.max()), H_new
         new = _new_points(eps, w, points, rtol)
     return ReducedFrf(H=H, error_estimate=max(estimate, checked_err),
