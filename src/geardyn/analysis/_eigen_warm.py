@@ -49,8 +49,10 @@ _MAX_STEPS = 8
 _MOVE_FRACTION = 0.25
 # At least every this many consecutive warm cases, one is solved cold.
 _COLD_EVERY = 16
-# A mode's factor is kept for the next case when the mode converged in at most this many steps.
+# A mode's factor is kept for the next case when the mode converged in at most this many steps;
+# a mode not converged after _REFRESH_AT steps gets a new factor at its current estimate.
 _REUSE_STEPS = 3
+_REFRESH_AT = 3
 # Relative change of a vector's direction in a step below which its backward error is computed
 # (the change is of the order of the vector's error, so bigger ones cannot have reached
 # _WARM_TOL).
@@ -91,48 +93,55 @@ class PencilPattern:
 
 
 class _Pencil:
-    """M, C, K of a case with their transposes and entrywise absolute values, formed once
-    for the many residuals of a refinement; the backward error is the local one of
+    """[M; C; K] of a case (and [M; C^T; K^T] for left vectors) stacked into one sparse
+    matrix, so that each block of vectors meets one product that gives M x, C x and K x; the
+    entrywise absolute values for the scale of the backward error, the local one of
     :mod:`geardyn.analysis._accuracy` (eta~ there)."""
 
     def __init__(self, mats):
-        self._terms = {False: (mats.M, mats.C, mats.K)}
+        self.n = mats.n
+        self._mats = mats
+        self._stacks = {}
         self._abs = {}
 
-    def terms(self, transpose: bool):
-        """(M, C, K), or (M, C^T, K^T) (M is symmetric)."""
-        if transpose not in self._terms:
-            M, C, K = self._terms[False]
-            self._terms[True] = (M, C.T.tocsr(), K.T.tocsr())
-        return self._terms[transpose]
+    def _stack(self, transpose: bool):
+        if transpose not in self._stacks:
+            from scipy import sparse
 
-    def residual(self, lam, X, transpose: bool = False) -> np.ndarray:
-        """P(lam_r) x_r per column (P^T with ``transpose``)."""
-        M, C, K = self.terms(transpose)
-        return (lam ** 2)[None, :] * np.asarray(M @ X) + lam[None, :] * np.asarray(C @ X) \
-            + np.asarray(K @ X)
+            M, C, K = self._mats.M, self._mats.C, self._mats.K
+            parts = (M, C.T, K.T) if transpose else (M, C, K)
+            self._stacks[transpose] = sparse.vstack(parts, format="csr")
+        return self._stacks[transpose]
 
-    def backward_errors(self, lam, X, transpose: bool = False) -> np.ndarray:
-        """Per column ||P(lam) x|| / ||(|lam|^2 |M| + |lam| |C| + |K|) |x|||; inf where not
-        finite."""
+    def products(self, X, transpose: bool = False) -> np.ndarray:
+        """[M x; C x; K x] per column (3n rows; C^T, K^T with ``transpose``)."""
+        return np.asarray(self._stack(transpose) @ X)
+
+    def residual(self, lam, Y) -> np.ndarray:
+        """P(lam_r) x_r per column, from the products Y of the x_r."""
+        n = self.n
+        return (lam ** 2)[None, :] * Y[:n] + lam[None, :] * Y[n:2 * n] + Y[2 * n:]
+
+    def backward_errors(self, lam, X, Y, transpose: bool = False) -> np.ndarray:
+        """Per column ||P(lam) x|| / ||(|lam|^2 |M| + |lam| |C| + |K|) |x||| (Y: the products
+        of X); inf where not finite."""
         if transpose not in self._abs:
-            self._abs[transpose] = tuple(abs(T) for T in self.terms(transpose))
-        aM, aC, aK = self._abs[transpose]
-        A, al = np.abs(X), np.abs(lam)[None, :]
+            self._abs[transpose] = abs(self._stack(transpose))
+        n = self.n
+        Z = np.asarray(self._abs[transpose] @ np.abs(X))
+        al = np.abs(lam)[None, :]
         with np.errstate(all="ignore"):
-            S = al ** 2 * np.asarray(aM @ A) + al * np.asarray(aC @ A) + np.asarray(aK @ A)
-            eta = np.linalg.norm(self.residual(lam, X, transpose), axis=0) \
-                / np.linalg.norm(S, axis=0)
+            S = al ** 2 * Z[:n] + al * Z[n:2 * n] + Z[2 * n:]
+            eta = np.linalg.norm(self.residual(lam, Y), axis=0) / np.linalg.norm(S, axis=0)
         return np.where(np.isfinite(eta), eta, np.inf)
 
 
-def _rayleigh(terms, lam, U, V) -> np.ndarray:
+def _rayleigh(n: int, lam, V, YU) -> np.ndarray:
     """Per column, the root of v^T P(x) u = 0 nearest ``lam`` (the two-sided Rayleigh
-    functional); ``lam`` where v^T M u = 0."""
-    M, C, K = terms.terms(False)
-    a = np.sum(V * np.asarray(M @ U), axis=0)
-    b = np.sum(V * np.asarray(C @ U), axis=0)
-    c = np.sum(V * np.asarray(K @ U), axis=0)
+    functional; YU the products [M u; C u; K u]); ``lam`` where v^T M u = 0."""
+    a = np.sum(V * YU[:n], axis=0)
+    b = np.sum(V * YU[n:2 * n], axis=0)
+    c = np.sum(V * YU[2 * n:], axis=0)
     with np.errstate(all="ignore"):
         disc = np.sqrt(b * b - 4 * a * c + 0j)
         roots = np.stack([(-b + disc) / (2 * a), (-b - disc) / (2 * a)])
@@ -158,6 +167,20 @@ def _factors(mats, tau: np.ndarray, previous):
             pattern = PencilPattern(mats.M, mats.C, mats.K)
         try:
             lus[r] = splu(pattern.at(tau[r]), permc_spec="MMD_AT_PLUS_A")
+        except RuntimeError:
+            return None
+    return lus
+
+
+def _refactor(mats, lus, lam, cols):
+    """New factors of P(lam_r) for the modes ``cols`` (in ``lus``, in place); None when one
+    is exactly singular."""
+    from scipy.sparse.linalg import splu
+
+    pattern = PencilPattern(mats.M, mats.C, mats.K)
+    for r in cols:
+        try:
+            lus[r] = splu(pattern.at(lam[r]), permc_spec="MMD_AT_PLUS_A")
         except RuntimeError:
             return None
     return lus
@@ -200,35 +223,38 @@ def refine_spectrum(mats, lam0, U0, V0, symmetric: bool, previous: RefineState |
     if lus is None:
         return None
     terms = _Pencil(mats)
+    YU = terms.products(U)
     if symmetric:
-        V = U
+        V, YV = U, YU
+    else:
+        YV = terms.products(V, True)
     steps = np.zeros(lam.size, dtype=int)
     todo = np.arange(lam.size)
     while todo.size and steps[todo[0]] < _MAX_STEPS:
-        lam[todo], small = _step(terms, lus, lam[todo], U, V, todo, symmetric, real[todo])
+        small = _correct(lus, U, todo, terms.residual(lam[todo], YU[:, todo]), "N")
+        YU[:, todo] = terms.products(U[:, todo])
+        if not symmetric:
+            small &= _correct(lus, V, todo, terms.residual(lam[todo], YV[:, todo]), "T")
+            YV[:, todo] = terms.products(V[:, todo], True)
+        new = _rayleigh(terms.n, lam[todo], V[:, todo], YU[:, todo])
+        lam[todo] = np.where(real[todo], new.real + 0j, new)
         steps[todo] += 1
         if not np.all(np.isfinite(lam[todo])):
             return None
         done = todo[small]
-        ok = terms.backward_errors(lam[done], U[:, done]) <= _WARM_TOL
+        ok = terms.backward_errors(lam[done], U[:, done], YU[:, done]) <= _WARM_TOL
         if not symmetric:
-            ok &= terms.backward_errors(lam[done], V[:, done], True) <= _WARM_TOL
+            ok &= terms.backward_errors(lam[done], V[:, done], YV[:, done], True) <= _WARM_TOL
         todo = np.setdiff1d(todo, done[ok])
+        if todo.size and steps[todo[0]] == _REFRESH_AT:
+            # slow (a kept factor of a matrix that moved on, or a start far from the mode):
+            # a new factor at the current estimate makes the rate ~|lambda - estimate|
+            if _refactor(mats, lus, lam, todo) is None:
+                return None
     if todo.size or _moved_too_far(np.asarray(lam0, dtype=complex), lam):
         return None
     U[:, real], V[:, real] = _real_phase(U[:, real]), _real_phase(V[:, real])
     return lam, U, (U if symmetric else V), RefineState(tuple(lus), steps)
-
-
-def _step(terms, lus, lam, U, V, cols, symmetric, real):
-    """One residual inverse iteration step of the modes ``cols`` (U, V updated in place):
-    their new eigenvalues, and whether each vector's direction changed by less than
-    _CORRECTION_TOL (only then can its backward error have reached _WARM_TOL)."""
-    small = _correct(lus, U, cols, terms.residual(lam, U[:, cols]), "N")
-    if not symmetric:
-        small &= _correct(lus, V, cols, terms.residual(lam, V[:, cols], True), "T")
-    lam = _rayleigh(terms, lam, U[:, cols], V[:, cols])
-    return np.where(real, lam.real + 0j, lam), small
 
 
 def _correct(lus, X, cols, R, trans: str) -> np.ndarray:
