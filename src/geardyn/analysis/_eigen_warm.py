@@ -42,7 +42,8 @@ import numpy as np
 # mode is accepted: far below the accuracy threshold (1e-8), so that a warm result equals a
 # cold one (whose pairs have ~1e-16) to ~1e-11 relative.
 _WARM_TOL = 1e-11
-# Residual inverse iteration steps per mode before the case is given to the cold path.
+# Residual inverse iteration steps per mode before the case is given to the cold path (a step
+# is two solves, ~1/15 of a new factor for a small model: factors are kept, steps spent).
 _MAX_STEPS = 8
 # A mode may move by at most this fraction of the distance from its start to its nearest
 # neighbour; more, and it may have been caught by the neighbour's eigenvalue.
@@ -52,7 +53,7 @@ _COLD_EVERY = 16
 # A mode's factor is kept for the next case when the mode converged in at most this many steps;
 # a mode not converged after _REFRESH_AT steps gets a new factor at its current estimate.
 _REUSE_STEPS = 3
-_REFRESH_AT = 3
+_REFRESH_AT = 4
 # Relative change of a vector's direction in a step below which its backward error is computed
 # (the change is of the order of the vector's error, so bigger ones cannot have reached
 # _WARM_TOL).
@@ -150,34 +151,23 @@ def _rayleigh(n: int, lam, V, YU) -> np.ndarray:
     return np.where((a != 0) & np.isfinite(out), out, lam)
 
 
-def _factors(mats, tau: np.ndarray, previous):
+def _factors(pattern, tau: np.ndarray, previous):
     """SuperLU of P(tau_r) for each mode: the previous case's factor where that mode
     converged in at most _REUSE_STEPS steps (residual inverse iteration converges with the LU
     of a nearby matrix too, only slower), else a new one; None when one is exactly singular
     (tau is an eigenvalue to the last digit: the cold path takes the case)."""
-    from scipy.sparse.linalg import splu
-
     lus = list(previous.lus) if previous is not None else [None] * tau.size
     steps = previous.steps if previous is not None else np.full(tau.size, _MAX_STEPS)
-    pattern = None
-    for r in range(tau.size):
-        if lus[r] is not None and steps[r] <= _REUSE_STEPS:
-            continue
-        if pattern is None:
-            pattern = PencilPattern(mats.M, mats.C, mats.K)
-        try:
-            lus[r] = splu(pattern.at(tau[r]), permc_spec="MMD_AT_PLUS_A")
-        except RuntimeError:
-            return None
-    return lus
+    stale = [r for r in range(tau.size) if lus[r] is None or steps[r] > _REUSE_STEPS]
+    return _refactor(pattern, lus, tau, stale)
 
 
-def _refactor(mats, lus, lam, cols):
+def _refactor(pattern, lus, lam, cols):
     """New factors of P(lam_r) for the modes ``cols`` (in ``lus``, in place); None when one
     is exactly singular."""
     from scipy.sparse.linalg import splu
 
-    pattern = PencilPattern(mats.M, mats.C, mats.K)
+    pattern = pattern()
     for r in cols:
         try:
             lus[r] = splu(pattern.at(lam[r]), permc_spec="MMD_AT_PLUS_A")
@@ -219,7 +209,14 @@ def refine_spectrum(mats, lam0, U0, V0, symmetric: bool, previous: RefineState |
     real = lam.imag == 0
     U = U0.astype(complex) / np.linalg.norm(U0, axis=0)
     V = V0.astype(complex) / np.linalg.norm(V0, axis=0)
-    lus = _factors(mats, lam, previous)
+    cache = []
+
+    def pattern():  # built when a factor is first needed, once per case
+        if not cache:
+            cache.append(PencilPattern(mats.M, mats.C, mats.K))
+        return cache[0]
+
+    lus = _factors(pattern, lam, previous)
     if lus is None:
         return None
     terms = _Pencil(mats)
@@ -249,7 +246,7 @@ def refine_spectrum(mats, lam0, U0, V0, symmetric: bool, previous: RefineState |
         if todo.size and steps[todo[0]] == _REFRESH_AT:
             # slow (a kept factor of a matrix that moved on, or a start far from the mode):
             # a new factor at the current estimate makes the rate ~|lambda - estimate|
-            if _refactor(mats, lus, lam, todo) is None:
+            if _refactor(pattern, lus, lam, todo) is None:
                 return None
     if todo.size or _moved_too_far(np.asarray(lam0, dtype=complex), lam):
         return None
