@@ -314,3 +314,26 @@ def test_pairs_coupled_only_by_rounding_do_not_block_the_reduced_model(paper):
     for o, i in [(0, 0), (1, 1), (2, 0)]:  # the coupled pairs
         assert deviation(red.H[:, o:o + 1, i:i + 1], ref.H[:, o:o + 1, i:i + 1]) <= 1e-6
     assert np.abs(red.H[:, 0, 1]).max() <= 1e-12 * np.abs(red.H[:, 0, 0]).max()
+
+
+@pytest.mark.parametrize("case", ["two_stage_accelerance", "refined_spinning_torsion"])
+def test_random_pick_regressions(case):
+    """Two cases of a run over random DOF picks (4 models, 40 cases) against the direct solve
+    (from 20 Hz).  two_stage_accelerance: returned with its estimate 8.1e-6 above rtol and a
+    true error of 1.2e-5 (the largest change sat on an expansion point, so no point was
+    added); refined_spinning_torsion: refused over 1.6e-4, the previous model's error at the
+    new point itself, where the new one interpolates (checked: 6.6e-10)."""
+    if case == "two_stage_accelerance":
+        model = geardyn.assemble(geardyn.examples.two_stage_reducer())
+        pick = [("motor", 5, "x"), ("input", 5, "y"), ("input", 3, "ry")]
+        kw = dict(kind="accelerance", speed_rpm=0.0)
+    else:
+        model = geardyn.assemble(geardyn.examples.saxena2017(n_elements=64))
+        pick = [("driving", 2, "rx"), ("driven", 33, "rx"), ("driving", 64, "y")]
+        kw = dict(kind="receptance", speed_rpm=3000.0)
+    f = np.linspace(20.0, 8000.0, 500)
+    red = geardyn.frf(model, f, pick[:2], pick, method="reduced", **kw)
+    ref = geardyn.frf(model, f, pick[:2], pick, method="direct", **kw)
+    scale = _frf_reduced._pair_scales(ref.H, ref.units)
+    assert red.error_estimate <= 1e-6
+    assert float((np.abs(red.H - ref.H) / scale).max()) <= 1e-6
