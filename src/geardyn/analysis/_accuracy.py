@@ -26,6 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._derived import derived, frobenius_norms, magnitudes
 from .errors import AccuracyError
 
 #: Largest accepted eigen backward error (LAPACK and ARPACK give 1e-17..1e-14 on
@@ -62,28 +63,41 @@ class Accuracy:
         return None
 
 
-def _fro(X) -> float:
-    """Frobenius norm of a sparse matrix without overflow for entries near 1e200."""
-    big = float(np.abs(X.data).max()) if X.nnz else 0.0
-    return big * float(np.linalg.norm(X.data / big)) if big > 0 else 0.0
-
-
 def matrix_norms(mats) -> tuple[float, float, float]:
-    """Frobenius norms of M, C, K."""
-    return _fro(mats.M), _fro(mats.C), _fro(mats.K)
+    """Frobenius norms of M, C, K (once per model: :mod:`._derived`)."""
+    return frobenius_norms(mats)
 
 
-def _residual_norms(mats, lam, X, transpose: bool) -> tuple[np.ndarray, np.ndarray]:
-    """||P(lam) x|| and ||(|lam|^2 |M| + |lam| |C| + |K|) |x|||, the scale of the terms acting
-    on x (a mode of a slender part next to stiff ones meets only its own part's stiffness)."""
-    C = mats.C.T if transpose else mats.C
-    K = mats.K.T if transpose else mats.K
-    R = (lam ** 2)[None, :] * np.asarray(mats.M @ X) + lam[None, :] * np.asarray(C @ X) \
-        + np.asarray(K @ X)
-    A, al = np.abs(X), np.abs(lam)[None, :]
-    S = al ** 2 * np.asarray(abs(mats.M) @ A) + al * np.asarray(abs(C) @ A) \
-        + np.asarray(abs(K) @ A)
-    return np.linalg.norm(R, axis=0), np.linalg.norm(S, axis=0)
+def _stacked(mats, transpose: bool):
+    """[M; C; K] and [|M|; |C|; |K|] (with C^T, K^T for the left vectors) as single sparse
+    matrices, so that each block of vectors meets one sparse product, not three."""
+    import scipy.sparse as sp
+
+    def build():
+        aM, aC, aK = magnitudes(mats)
+        if transpose:
+            C, K, aC, aK = mats.C.T, mats.K.T, aC.T, aK.T
+        else:
+            C, K = mats.C, mats.K
+        return (sp.vstack([mats.M, C, K], format="csr"),
+                sp.vstack([aM, aC, aK], format="csr"))
+
+    return derived(mats, f"stacked_{transpose}", build)
+
+
+def _residual_terms(mats, lam, X, transpose: bool):
+    """(P(lam) x, (|lam|^2 |M| + |lam| |C| + |K|) |x|, M x, C x) per column x: the residual and
+    the scale of the terms acting on x (a mode of a slender part next to stiff ones meets only
+    its own part's stiffness)."""
+    n = X.shape[0]
+    plain, absolute = _stacked(mats, transpose)
+    Y = np.asarray(plain @ X)
+    Z = np.asarray(absolute @ np.abs(X))
+    MX, CX = Y[:n], Y[n:2 * n]
+    al = np.abs(lam)[None, :]
+    R = (lam ** 2)[None, :] * MX + lam[None, :] * CX + Y[2 * n:]
+    S = al ** 2 * Z[:n] + al * Z[n:2 * n] + Z[2 * n:]
+    return R, S, MX, CX
 
 
 def mode_accuracy(mats, lam, U, V, same_vectors: bool) -> tuple[np.ndarray, np.ndarray]:
@@ -94,21 +108,17 @@ def mode_accuracy(mats, lam, U, V, same_vectors: bool) -> tuple[np.ndarray, np.n
     absl = np.abs(lam)
     with np.errstate(all="ignore"):
         scale = absl ** 2 * nm + absl * nc + nk
-        nu = np.linalg.norm(U, axis=0)
-        nv = np.linalg.norm(V, axis=0)
-        r, local = _residual_norms(mats, lam, U, False)
-        eta = r / (scale * nu)
+        R, S, MU, CU = _residual_terms(mats, lam, U, False)
+        r, local = np.linalg.norm(R, axis=0), np.linalg.norm(S, axis=0)
+        eta = r / (scale * np.linalg.norm(U, axis=0))
         eta_local = r / local
         if not same_vectors:
-            r, local = _residual_norms(mats, lam, V, True)
-            eta = np.maximum(eta, r / (scale * nv))
-            eta_local = np.maximum(eta_local, r / local)
-        deriv = np.abs(np.sum(V * (2 * lam[None, :] * np.asarray(mats.M @ U)
-                                   + np.asarray(mats.C @ U)), axis=0))
-        au, av = np.abs(U), np.abs(V)
-        energy = np.sum(av * ((absl ** 2)[None, :] * np.asarray(abs(mats.M) @ au)
-                              + absl[None, :] * np.asarray(abs(mats.C) @ au)
-                              + np.asarray(abs(mats.K) @ au)), axis=0)
+            Rv, Sv, _, _ = _residual_terms(mats, lam, V, True)
+            r = np.linalg.norm(Rv, axis=0)
+            eta = np.maximum(eta, r / (scale * np.linalg.norm(V, axis=0)))
+            eta_local = np.maximum(eta_local, r / np.linalg.norm(Sv, axis=0))
+        deriv = np.abs(np.sum(V * (2 * lam[None, :] * MU + CU), axis=0))
+        energy = np.sum(np.abs(V) * S, axis=0)  # |v|^T (|l|^2 |M| + |l| |C| + |K|) |u|
         bound = energy / (absl * deriv) * np.maximum(eta_local, DATA_EPS)
     eta = np.where(np.isfinite(eta), eta, np.inf)
     bound = np.where(np.isfinite(bound), bound, np.inf)

@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 
 from ._accuracy import Accuracy, mode_accuracy, refuse
+from ._derived import derived, is_symmetric, k_symmetric, k_symmetric_part, magnitudes  # noqa: F401
 from ._inputs import Matrices
 from ._threads import dense_lapack_blas
 from .errors import AnalysisError, TooFewModesError
@@ -121,13 +122,12 @@ def first_flexible_estimate(mats: Matrices, s0: float) -> float | None:
     """
     from scipy.linalg import qr
 
-    M, K, n = mats.M, mats.K, mats.n
-    Ksym = K if is_symmetric(K) else ((K + K.T) * 0.5).tocsr()
+    M, n = mats.M, mats.n
+    Ksym, absK = k_symmetric_part(mats), _abs_ksym(mats)
     try:
         lu = _splu(Ksym + (s0 * s0) * M)
     except AnalysisError:
         return None
-    absK = abs(Ksym)
     b = min(n, _ESTIMATE_BLOCK)
     rng = np.random.default_rng(2024)
     while True:
@@ -160,11 +160,14 @@ def _splu(A):
         ) from None
 
 
-def is_symmetric(A, rtol: float = 1e-13) -> bool:
-    """max|A - A^T| <= rtol * max|A| (sparse A)."""
-    asym = abs(A - A.T)
-    scale = abs(A).max() if A.nnz else 0.0
-    return bool(asym.nnz == 0 or asym.max() <= rtol * scale)
+def _abs_ksym(mats):
+    """|K_sym| (once per model)."""
+    return derived(mats, "abs_k_sym", lambda: abs(k_symmetric_part(mats)))
+
+
+def _zero_count(mats) -> int | None:
+    """:func:`zero_stiffness_count` of the model's K_sym (once per model)."""
+    return derived(mats, "zero_count", lambda: zero_stiffness_count(k_symmetric_part(mats)))
 
 
 def _rigid_flags(X, K, absK, theta, thr):
@@ -183,9 +186,18 @@ def _rigid_flags(X, K, absK, theta, thr):
 def rigid_body_modes(mats: Matrices, s: float, rigid_tol: float):
     """M-orthonormal basis of null(K): for models above _LARGE_MODEL_DOF DOF from the
     kinematics when they explain every zero-stiffness direction (:func:`kinematic_rigid_modes`),
-    else by subspace iteration (:func:`iterative_rigid_modes`)."""
-    N = kinematic_rigid_modes(mats) if mats.n > _LARGE_MODEL_DOF else None
-    return iterative_rigid_modes(mats, s, rigid_tol) if N is None else N
+    else by subspace iteration (:func:`iterative_rigid_modes`).
+
+    The basis depends on the model, ``s`` and ``rigid_tol`` only (the iteration starts from a
+    fixed seed), so it is found once per model and those two values (:mod:`._derived`):
+    the next modal or FRF call on the same model gets the same array back (read-only)."""
+    def search():
+        N = kinematic_rigid_modes(mats) if mats.n > _LARGE_MODEL_DOF else None
+        N = iterative_rigid_modes(mats, s, rigid_tol) if N is None else N
+        N.flags.writeable = False
+        return N
+
+    return derived(mats, ("rigid_body_modes", float(s), float(rigid_tol)), search)
 
 
 # A kinematic candidate c is a null vector of K when |K c| <= this x |K| |c| (entrywise max):
@@ -210,8 +222,7 @@ def kinematic_rigid_modes(mats: Matrices) -> np.ndarray | None:
         return None
     cands = [c for c in _kinematic_candidates(system, dof_map, mats.n)
              if _annihilated(mats.K, c)]
-    K = mats.K
-    expected = zero_stiffness_count(K if is_symmetric(K) else ((K + K.T) * 0.5).tocsr())
+    expected = _zero_count(mats)
     if expected is None or expected != len(cands):
         return None
     if not cands:
@@ -300,11 +311,10 @@ def iterative_rigid_modes(mats: Matrices, s: float, rigid_tol: float):
 
     M, K = mats.M, mats.K
     n = mats.n
-    Ksym = K if is_symmetric(K) else ((K + K.T) * 0.5).tocsr()
-    absK = abs(Ksym)
+    Ksym, absK = k_symmetric_part(mats), _abs_ksym(mats)
     lu = _splu(K + (s * s) * M)
     thr = (rigid_tol * s) ** 2
-    expected = zero_stiffness_count(Ksym)
+    expected = _zero_count(mats)
     b = min(n, max(8, (expected or 0) + 4))
     rng = np.random.default_rng(12345)
     while True:
@@ -471,15 +481,16 @@ def classify_rigid(mats: Matrices, N: np.ndarray):
     if N.shape[1] == 0:
         return "none", None
     K = mats.K
+    _, absC, absK = magnitudes(mats)
     KtN = np.asarray(K.T @ N)
-    if np.abs(KtN).max() > 1e-8 * np.abs(np.asarray(abs(K) @ np.abs(N))).max():
+    if np.abs(KtN).max() > 1e-8 * np.abs(np.asarray(absK @ np.abs(N))).max():
         raise AnalysisError(
             "a rigid-body shape of K (K N = 0) is not a left null vector (N^T K != 0): the "
             "non-symmetric stiffness terms act on a rigid-body motion; modal superposition is "
             "not supported for this system, use frf(..., method='direct')"
         )
     C = mats.C
-    cscale = abs(C).max() if C.nnz else 0.0
+    cscale = absC.max() if C.nnz else 0.0
     if cscale == 0.0:
         return "undamped", None
     # rounding noise of the shapes (e.g. 1e-17 on lateral DOFs of a torsional shape) must not
@@ -489,7 +500,7 @@ def classify_rigid(mats: Matrices, N: np.ndarray):
     NtC = np.asarray(C.T @ Nc)
     # relative to the damping each shape meets (|C| |N|), not to max|C|: a slender free shaft's
     # gyroscopic coupling is tiny next to a stiff shaft's but still moves its rigid modes
-    tol = 1e-8 * np.abs(np.asarray(abs(C) @ np.abs(Nc))).max(axis=0)
+    tol = 1e-8 * np.abs(np.asarray(absC @ np.abs(Nc))).max(axis=0)
     if np.all(np.abs(CN).max(axis=0) <= tol) and np.all(np.abs(NtC).max(axis=0) <= tol):
         return "undamped", None
     NCN = N.T @ CN
@@ -748,6 +759,12 @@ def dense_modes(mats: Matrices, N, kind, s, rigid_tol, symmetric_k: bool = True,
 # sparse path
 
 
+#: State dimension up to which the shift-invert operator is formed as a dense matrix: on the
+#: paper's model (340 states) ARPACK's steps take 18 instead of 45 us each, which outweighs the
+#: 2n solves that form it; the dense product costs (2n)^2 and loses to the sparse one above.
+_DENSE_OPERATOR_MAX = 600
+
+
 def _shift_invert_operator(mats: Matrices, N, kind, sg, s, lu, transpose: bool):
     """(S - sigma I)^-1 as a LinearOperator, or its transpose (the left problem: the same
     quadratic pencil with C^T, K^T, solved with the same LU by ``trans='T'``)."""
@@ -770,15 +787,20 @@ def _shift_invert_operator(mats: Matrices, N, kind, sg, s, lu, transpose: bool):
     # the displacement half and ARPACK's vectors come out with backward errors ~1e-10, not 1e-15.
     ws = max(100.0 * s, abs(sg))
 
-    def apply(b):
+    def apply(b):  # b: (2n,) or a block (2n, m)
         b1, b2 = project(b[:n]) * ws, project(b[n:])
-        x2 = project(lu.solve(rhs @ np.concatenate([b1, b2]), trans=trans))
+        x2 = project(lu.solve(np.asarray(rhs @ np.concatenate([b1, b2])), trans=trans))
         return np.concatenate([(b2 + sg * x2) / ws, x2])
 
     dtype = complex if np.iscomplexobj(sg) else float
     v0 = np.ones(2 * n, dtype=dtype)
     v0[n:] = project(np.linspace(1.0, 2.0, n))
     v0[:n] = project(np.linspace(2.0, 1.0, n))
+    if 2 * n <= _DENSE_OPERATOR_MAX:
+        # the operator as one dense matrix (2n solves with the LU at once): each of ARPACK's
+        # ~100 steps is then one matrix-vector product instead of ten small calls
+        T = apply(np.eye(2 * n, dtype=dtype))
+        return LinearOperator((2 * n, 2 * n), matvec=T.dot, dtype=dtype), v0
     return LinearOperator((2 * n, 2 * n), matvec=lambda b: apply(np.asarray(b).reshape(-1)),
                           dtype=dtype), v0
 
@@ -918,7 +940,7 @@ def solve(mats: Matrices, n_modes, method: str = "auto", *, shift=None, target_h
         method = "dense" if small else "sparse"
     if method == "sparse" and n_modes is None:
         raise AnalysisError("n_modes='all' needs method='dense' (ARPACK cannot return every mode)")
-    symmetric_k = is_symmetric(mats.K)
+    symmetric_k = k_symmetric(mats)
     problem = _Problem(mats, N, kind, s, rigid_tol, n_modes, target_hz, symmetric_k,
                        mats.c_symmetric and symmetric_k)
     tried = []
