@@ -774,8 +774,7 @@ def _shift_invert_operator(mats: Matrices, N, kind, sg, s, lu, transpose: bool):
 
     M, n = mats.M, mats.n
     C = mats.C.T if transpose else mats.C
-    # -[M, C + sigma M] as one matrix: one sparse product per ARPACK step instead of two
-    rhs = (-sparse.hstack([M, C + sg * M], format="csr")).tocsr()
+    Cs = C + sg * M
     trans = "T" if transpose else "N"
     deflate = kind == "undamped"
     MN = np.asarray(M @ N) if deflate else None
@@ -787,11 +786,6 @@ def _shift_invert_operator(mats: Matrices, N, kind, sg, s, lu, transpose: bool):
     # the displacement half and ARPACK's vectors come out with backward errors ~1e-10, not 1e-15.
     ws = max(100.0 * s, abs(sg))
 
-    def apply(b):  # b: (2n,) or a block (2n, m)
-        b1, b2 = project(b[:n]) * ws, project(b[n:])
-        x2 = project(lu.solve(np.asarray(rhs @ np.concatenate([b1, b2])), trans=trans))
-        return np.concatenate([(b2 + sg * x2) / ws, x2])
-
     dtype = complex if np.iscomplexobj(sg) else float
     v0 = np.ones(2 * n, dtype=dtype)
     v0[n:] = project(np.linspace(1.0, 2.0, n))
@@ -799,18 +793,72 @@ def _shift_invert_operator(mats: Matrices, N, kind, sg, s, lu, transpose: bool):
     if 2 * n <= _DENSE_OPERATOR_MAX:
         # the operator as one dense matrix (2n solves with the LU at once): each of ARPACK's
         # ~100 steps is then one matrix-vector product instead of ten small calls
-        T = apply(np.eye(2 * n, dtype=dtype))
+        T = _dense_operator(M, Cs, lu, trans, N if deflate else None, MN, sg, ws, dtype)
         return LinearOperator((2 * n, 2 * n), matvec=T.dot, dtype=dtype), v0
+    # -[M, C + sigma M] as one matrix: one sparse product per ARPACK step instead of two
+    rhs = (-sparse.hstack([M, Cs], format="csr")).tocsr()
+
+    def apply(b):
+        b1, b2 = project(b[:n]) * ws, project(b[n:])
+        x2 = project(lu.solve(np.asarray(rhs @ np.concatenate([b1, b2])), trans=trans))
+        return np.concatenate([(b2 + sg * x2) / ws, x2])
+
     return LinearOperator((2 * n, 2 * n), matvec=lambda b: apply(np.asarray(b).reshape(-1)),
                           dtype=dtype), v0
+
+
+def _dense_operator(M, Cs, lu, trans, N, MN, sg, ws, dtype):
+    """The matrix of ``apply`` in :func:`_shift_invert_operator`, formed by blocks.
+
+    With the projector P = I - N (M N)^T (identity without deflation) and Cs = C + sigma M:
+    X2 = P L^-1 [-ws M P, -Cs P] (one solve with 2n right-hand sides; M P = M - MN MN^T) and
+    the operator is [[(sigma X2 + [0, P]) / ws], [X2]]: the same map, column for column.
+    """
+    n = M.shape[0]
+    F = np.empty((n, 2 * n), dtype=dtype, order="F")  # SuperLU solves Fortran-ordered blocks
+    F[:, :n] = (-ws) * M.toarray()
+    F[:, n:] = -Cs.toarray()
+    if N is not None:  # F P, column block by column block
+        F[:, :n] += (ws * MN) @ MN.T
+        F[:, n:] -= (F[:, n:] @ N) @ MN.T
+    T = np.empty((2 * n, 2 * n), dtype=dtype, order="F")
+    X2 = T[n:]
+    X2[...] = lu.solve(F, trans=trans)
+    if N is not None:
+        X2 -= N @ (MN.T @ X2)
+    np.multiply(X2, sg / ws, out=T[:n])
+    T[:n, n:] += np.eye(n) / ws
+    if N is not None:
+        T[:n, n:] -= (N / ws) @ MN.T
+    return T
+
+
+#: ARPACK's relative tolerance on the Ritz values of the shift-invert operator.  1e-13 instead
+#: of machine precision saves a restart (the paper's 31-mode FRF: 31 -> 25 ms) and leaves the
+#: eigen residuals at ~3e-16 (their threshold is 1e-8); the Ritz vectors converge well past
+#: ARPACK's estimate.
+_ARPACK_TOL = 1e-13
+
+
+def _ncv(k: int, n: int) -> int:
+    """ARPACK's subspace size for k eigenvalues of the 2n-state operator."""
+    return min(2 * n, max(2 * k + 1, 20))
+
+
+def _k_margin(k_wanted: int) -> int:
+    """Eigenvalues asked of ARPACK beyond the 2 k_wanted of the wanted pairs: 2, so that a pair
+    cut at k still has its last wanted member (:func:`_lone_lower`).  Overdamped modes among the
+    lowest take slots too; then the count doubles (:func:`sparse_modes`).  A margin of k/4 as
+    before cost the paper's 31-mode FRF a third of its time for slots it did not need."""
+    return 2
 
 
 def _arpack(op, v0, k: int, n: int):
     from scipy.sparse.linalg import ArpackError, ArpackNoConvergence, eigs
 
-    ncv = min(2 * n, max(2 * k + 1, 20))
     try:
-        return eigs(op, k=k, ncv=ncv, which="LM", tol=0.0, v0=v0, maxiter=50 * 2 * n)
+        return eigs(op, k=k, ncv=_ncv(k, n), which="LM", tol=_ARPACK_TOL, v0=v0,
+                    maxiter=50 * 2 * n)
     except (ArpackNoConvergence, ArpackError):
         return None
 
@@ -833,7 +881,7 @@ def sparse_modes(mats: Matrices, N, kind, sigma, k_wanted, rigid_tol, s, target=
     op, v0 = _shift_invert_operator(mats, N, kind, sg, s, lu, transpose=False)
     extra = N.shape[1] if kind == "damped" else 0
     per_mode = 1 if complex_shift else 2
-    k = per_mode * k_wanted + extra + 2 + k_wanted // 4
+    k = per_mode * k_wanted + extra + _k_margin(k_wanted)
     while True:
         if k >= 2 * n - 1:
             return None
