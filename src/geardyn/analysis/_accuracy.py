@@ -26,7 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._derived import derived, frobenius_norms, magnitudes
+from ._derived import derived_matrices, frobenius_norms, magnitudes
 from .errors import AccuracyError
 
 #: Largest accepted eigen backward error (LAPACK and ARPACK give 1e-17..1e-14 on
@@ -68,7 +68,7 @@ def matrix_norms(mats) -> tuple[float, float, float]:
     return frobenius_norms(mats)
 
 
-def _stacked(mats, transpose: bool):
+def stacked_matrices(mats, transpose: bool):
     """[M; C; K] and [|M|; |C|; |K|] (with C^T, K^T for the left vectors) as single sparse
     matrices, so that each block of vectors meets one sparse product, not three."""
     import scipy.sparse as sp
@@ -82,7 +82,7 @@ def _stacked(mats, transpose: bool):
         return (sp.vstack([mats.M, C, K], format="csr"),
                 sp.vstack([aM, aC, aK], format="csr"))
 
-    return derived(mats, f"stacked_{transpose}", build)
+    return derived_matrices(mats, f"stacked_{transpose}", build)
 
 
 def _residual_terms(mats, lam, X, transpose: bool):
@@ -90,7 +90,7 @@ def _residual_terms(mats, lam, X, transpose: bool):
     the scale of the terms acting on x (a mode of a slender part next to stiff ones meets only
     its own part's stiffness)."""
     n = X.shape[0]
-    plain, absolute = _stacked(mats, transpose)
+    plain, absolute = stacked_matrices(mats, transpose)
     Y = np.asarray(plain @ X)
     Z = np.asarray(absolute @ np.abs(X))
     MX, CX = Y[:n], Y[n:2 * n]

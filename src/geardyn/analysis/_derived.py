@@ -5,7 +5,10 @@ one), so the entrywise magnitudes |M|, |C|, |K| of the accuracy figures, the Fro
 whether K is symmetric, its symmetric part and the zero-stiffness count are kept with the
 model (weakly: they go with it) instead of being recomputed by every modal or FRF call on it.
 Profiled on the paper's model they were a third of ``modal(12)`` outside the ARPACK run.
-Objects that cannot be weakly referenced get the value computed afresh every time.
+Derived matrices (as large as M, C, K together) are kept only for models up to
+:data:`KEEP_MATRICES_MAX_DOF` DOF, where the per-call overhead matters and the memory does not;
+above, they are formed per call and freed as before.  Objects that cannot be weakly referenced
+get the value computed afresh every time.
 """
 
 from __future__ import annotations
@@ -15,6 +18,9 @@ import weakref
 import numpy as np
 
 _store: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+
+#: Largest model (DOF) whose derived matrices are kept with it (see the module docstring).
+KEEP_MATRICES_MAX_DOF = 20000
 
 
 def derived(mats, name, compute):
@@ -31,9 +37,17 @@ def derived(mats, name, compute):
     return slot[name]
 
 
+def derived_matrices(mats, name, compute):
+    """:func:`derived` for matrices: kept only up to :data:`KEEP_MATRICES_MAX_DOF` DOF."""
+    if mats.n > KEEP_MATRICES_MAX_DOF:
+        return compute()
+    return derived(mats, name, compute)
+
+
 def magnitudes(mats):
     """(|M|, |C|, |K|): the entrywise absolute values, sparse."""
-    return derived(mats, "magnitudes", lambda: (abs(mats.M), abs(mats.C), abs(mats.K)))
+    return derived_matrices(mats, "magnitudes",
+                            lambda: (abs(mats.M), abs(mats.C), abs(mats.K)))
 
 
 def _fro(X) -> float:
@@ -61,5 +75,38 @@ def k_symmetric(mats) -> bool:
 
 def k_symmetric_part(mats):
     """K when it is symmetric, else (K + K^T) / 2 (CSR)."""
-    return derived(mats, "k_sym", lambda: mats.K if k_symmetric(mats)
-                   else ((mats.K + mats.K.T) * 0.5).tocsr())
+    return derived_matrices(mats, "k_sym", lambda: mats.K if k_symmetric(mats)
+                            else ((mats.K + mats.K.T) * 0.5).tocsr())
+
+
+def _pencil_pattern(mats):
+    """The union pattern of K, C, M (CSC, sorted) and the three matrices' values on it."""
+    import scipy.sparse as sp
+
+    n = mats.n
+    pattern = (abs(sp.csc_array(mats.K)) + abs(sp.csc_array(mats.C))
+               + abs(sp.csc_array(mats.M))).tocsc()
+    pattern.sort_indices()
+    cols = np.repeat(np.arange(n, dtype=np.int64), np.diff(pattern.indptr))
+    keys = cols * n + pattern.indices  # ascending: CSC with sorted rows
+
+    def on_pattern(X):
+        X = X.tocoo()
+        data = np.zeros(keys.size, dtype=float)
+        np.add.at(data, np.searchsorted(keys, X.col.astype(np.int64) * n + X.row), X.data)
+        return data
+
+    return pattern.indices, pattern.indptr, on_pattern(mats.K), on_pattern(mats.C), \
+        on_pattern(mats.M)
+
+
+def shifted_pencil(mats, sigma):
+    """P(sigma) = K + sigma C + sigma^2 M as a CSC matrix, from values kept on the union
+    pattern (no sparse additions per call) up to :data:`KEEP_MATRICES_MAX_DOF` DOF."""
+    import scipy.sparse as sp
+
+    if mats.n > KEEP_MATRICES_MAX_DOF:
+        return (mats.K + sigma * mats.C + (sigma * sigma) * mats.M).tocsc()
+    indices, indptr, Kd, Cd, Md = derived(mats, "pencil_pattern", lambda: _pencil_pattern(mats))
+    return sp.csc_array((Kd + sigma * Cd + (sigma * sigma) * Md, indices, indptr),
+                        shape=(mats.n, mats.n))

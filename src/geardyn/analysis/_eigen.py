@@ -26,8 +26,9 @@ from typing import Any
 
 import numpy as np
 
-from ._accuracy import Accuracy, mode_accuracy, refuse
-from ._derived import derived, is_symmetric, k_symmetric, k_symmetric_part, magnitudes  # noqa: F401
+from ._accuracy import Accuracy, mode_accuracy, refuse, stacked_matrices
+from ._derived import (derived, derived_matrices, is_symmetric,  # noqa: F401 (is_symmetric)
+                       k_symmetric, k_symmetric_part, magnitudes, shifted_pencil)
 from ._inputs import Matrices
 from ._threads import dense_lapack_blas
 from .errors import AnalysisError, TooFewModesError
@@ -162,7 +163,7 @@ def _splu(A):
 
 def _abs_ksym(mats):
     """|K_sym| (once per model)."""
-    return derived(mats, "abs_k_sym", lambda: abs(k_symmetric_part(mats)))
+    return derived_matrices(mats, "abs_k_sym", lambda: abs(k_symmetric_part(mats)))
 
 
 def _zero_count(mats) -> int | None:
@@ -515,6 +516,19 @@ def classify_rigid(mats: Matrices, N: np.ndarray):
     return "damped", np.linalg.inv(NCN)
 
 
+def _classified(mats: Matrices, N: np.ndarray):
+    """:func:`classify_rigid`, once per model and basis (the basis compared by identity: the
+    cached rigid-body basis of :func:`rigid_body_modes` is the same array every call)."""
+    seen = derived(mats, "classified", dict)
+    entry = seen.get(id(N))
+    if entry is None or entry[0] is not N:
+        kind, cinv = classify_rigid(mats, N)
+        if cinv is not None:
+            cinv.flags.writeable = False
+        entry = seen[id(N)] = (N, kind, cinv)
+    return entry[1], entry[2]
+
+
 def _complement(mats: Matrices, N: np.ndarray):
     """Orthonormal basis Q of the M-orthogonal complement of N (dense n x (n - r))."""
     from scipy.linalg import null_space
@@ -593,7 +607,10 @@ def biorthonormalise(mats: Matrices, lam, U, V, symmetric: bool, tol=None):
     for g in _clusters(lam, tol, _neighbour_coupling(lam, U, V, MU, CU)):
         Vg, Ug = V[:, g], U[:, g]
         W = (lam[g][:, None] + lam[g][None, :]) * (Vg.T @ MU[:, g]) + Vg.T @ CU[:, g]
-        if symmetric:
+        if symmetric and g.size == 1:  # the 1 x 1 LDL^T root is sqrt(W)
+            U[:, g] = Ug / np.sqrt(W[0, 0])
+            V[:, g] = U[:, g]
+        elif symmetric:
             R = _ldlt_root(W)
             Ug = np.linalg.solve(R, Ug.T).T  # U R^-T
             U[:, g] = Ug
@@ -614,11 +631,12 @@ def biorthonormality_residuals(mats: Matrices, lam, U, V) -> tuple[float, float]
         return 0.0, 0.0
     osc = lam.imag > 0
     L = np.concatenate([lam, lam[osc].conj()])
-    Ua = np.concatenate([U, U[:, osc].conj()], axis=1)
     Va = np.concatenate([V, V[:, osc].conj()], axis=1)
-    VM = Va.T @ np.asarray(mats.M @ Ua)
-    VC = Va.T @ np.asarray(mats.C @ Ua)
-    VK = Va.T @ np.asarray(mats.K @ Ua)
+    # M, C, K are real: X conj(u) = conj(X u), so one stacked product with the stored vectors
+    n = U.shape[0]
+    Y = np.asarray(stacked_matrices(mats, False)[0] @ U)
+    Y = np.concatenate([Y, Y[:, osc].conj()], axis=1)
+    VM, VC, VK = Va.T @ Y[:n], Va.T @ Y[n:2 * n], Va.T @ Y[2 * n:]
     WA = (L[:, None] + L[None, :]) * VM + VC
     WB = (L[:, None] * L[None, :]) * VM - VK
     ra = np.abs(WA - np.eye(L.size)).max()
@@ -768,13 +786,10 @@ _DENSE_OPERATOR_MAX = 600
 def _shift_invert_operator(mats: Matrices, N, kind, sg, s, lu, transpose: bool):
     """(S - sigma I)^-1 as a LinearOperator, or its transpose (the left problem: the same
     quadratic pencil with C^T, K^T, solved with the same LU by ``trans='T'``)."""
-    from scipy.sparse.linalg import LinearOperator
-
     import scipy.sparse as sparse
 
     M, n = mats.M, mats.n
     C = mats.C.T if transpose else mats.C
-    Cs = C + sg * M
     trans = "T" if transpose else "N"
     deflate = kind == "undamped"
     MN = np.asarray(M @ N) if deflate else None
@@ -793,21 +808,31 @@ def _shift_invert_operator(mats: Matrices, N, kind, sg, s, lu, transpose: bool):
     if 2 * n <= _DENSE_OPERATOR_MAX:
         # the operator as one dense matrix (2n solves with the LU at once): each of ARPACK's
         # ~100 steps is then one matrix-vector product instead of ten small calls
-        T = _dense_operator(M, Cs, lu, trans, N if deflate else None, MN, sg, ws, dtype)
-        return LinearOperator((2 * n, 2 * n), matvec=T.dot, dtype=dtype), v0
+        T = _dense_operator(M, C, lu, trans, N if deflate else None, MN, sg, ws, dtype)
+        return _bare_operator(T.dot, n, dtype), v0
     # -[M, C + sigma M] as one matrix: one sparse product per ARPACK step instead of two
-    rhs = (-sparse.hstack([M, Cs], format="csr")).tocsr()
+    rhs = (-sparse.hstack([M, C + sg * M], format="csr")).tocsr()
 
     def apply(b):
         b1, b2 = project(b[:n]) * ws, project(b[n:])
         x2 = project(lu.solve(np.asarray(rhs @ np.concatenate([b1, b2])), trans=trans))
         return np.concatenate([(b2 + sg * x2) / ws, x2])
 
-    return LinearOperator((2 * n, 2 * n), matvec=lambda b: apply(np.asarray(b).reshape(-1)),
-                          dtype=dtype), v0
+    return _bare_operator(lambda b: apply(np.asarray(b).reshape(-1)), n, dtype), v0
 
 
-def _dense_operator(M, Cs, lu, trans, N, MN, sg, ws, dtype):
+def _bare_operator(matvec, n: int, dtype):
+    """A LinearOperator whose ``matvec`` is ``matvec`` itself: ARPACK calls it once per step
+    with a vector of the right shape, so LinearOperator's checks and reshapes (a third of a
+    dense step at the paper's size) are skipped."""
+    from scipy.sparse.linalg import LinearOperator
+
+    op = LinearOperator((2 * n, 2 * n), matvec=matvec, dtype=dtype)
+    op.matvec = matvec
+    return op
+
+
+def _dense_operator(M, C, lu, trans, N, MN, sg, ws, dtype):
     """The matrix of ``apply`` in :func:`_shift_invert_operator`, formed by blocks.
 
     With the projector P = I - N (M N)^T (identity without deflation) and Cs = C + sigma M:
@@ -816,8 +841,9 @@ def _dense_operator(M, Cs, lu, trans, N, MN, sg, ws, dtype):
     """
     n = M.shape[0]
     F = np.empty((n, 2 * n), dtype=dtype, order="F")  # SuperLU solves Fortran-ordered blocks
-    F[:, :n] = (-ws) * M.toarray()
-    F[:, n:] = -Cs.toarray()
+    Md = M.toarray()
+    F[:, :n] = (-ws) * Md
+    F[:, n:] = -(C.toarray() + sg * Md)
     if N is not None:  # F P, column block by column block
         F[:, :n] += (ws * MN) @ MN.T
         F[:, n:] -= (F[:, n:] @ N) @ MN.T
@@ -877,7 +903,7 @@ def sparse_modes(mats: Matrices, N, kind, sigma, k_wanted, rigid_tol, s, target=
     n = mats.n
     complex_shift = np.iscomplexobj(sigma) and sigma.imag != 0
     sg = sigma if complex_shift else float(np.real(sigma))
-    lu = _splu(mats.K + sg * mats.C + (sg * sg) * mats.M)
+    lu = _splu(shifted_pencil(mats, sg))
     op, v0 = _shift_invert_operator(mats, N, kind, sg, s, lu, transpose=False)
     extra = N.shape[1] if kind == "damped" else 0
     per_mode = 1 if complex_shift else 2
@@ -976,7 +1002,7 @@ def solve(mats: Matrices, n_modes, method: str = "auto", *, shift=None, target_h
     if method not in ("auto", "dense", "sparse"):
         raise AnalysisError(f"method={method!r}: use 'auto', 'dense' or 'sparse'")
     N = rigid_body_modes(mats, s, rigid_tol) if rigid is None else rigid
-    kind, cinv = classify_rigid(mats, N)
+    kind, cinv = _classified(mats, N)
     n_flex = mats.n - (N.shape[1] if kind == "undamped" else 0)
     if n_modes is not None and n_modes > n_flex:
         raise TooFewModesError(

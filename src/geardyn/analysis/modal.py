@@ -20,6 +20,7 @@ import numpy as np
 from geardyn.results import ResultMixin, XVar, rad_s_to_rpm, reference_speed
 
 from . import _eigen
+from ._derived import derived
 from ._inputs import DOF_NAMES, Matrices, shaft_node_count, system_matrices
 from ._threads import small_problem_blas
 from .errors import AnalysisError
@@ -337,7 +338,7 @@ def result_from_spectrum(sp: _eigen.Spectrum, mats: Matrices) -> ModalResult:
     order = np.argsort(sp.lam[osc].imag, kind="stable")
     lam = sp.lam[osc][order]
     U, V = sp.U[:, osc][:, order], sp.V[:, osc][:, order]
-    groups = _motion_groups(mats.dof_map)
+    groups = derived(mats, "motion_groups", lambda: _motion_groups(mats.dof_map))
     shares = _energy_shares(mats.M, U, groups)
     return ModalResult(
         eigenvalues=lam,
