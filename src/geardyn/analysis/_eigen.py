@@ -676,19 +676,25 @@ def _split(lam, U, V, rigid_cut, complete_pairs=False):
 
 
 def _lone_lower(lam, U, real):
-    """Im < 0 eigenvalues whose conjugate partner is missing (ARPACK can cut a pair at k)."""
+    """Im < 0 eigenvalues whose conjugate partner is missing (ARPACK can cut a pair at k).
+
+    A partner is an Im > 0 eigenvalue within _CLUSTER_TOL of the conjugate whose vector is
+    parallel to the conjugate vector (a repeated eigenvalue has independent vectors); all
+    pairs are tested at once from one Gram matrix."""
     lone = np.zeros(lam.size, dtype=bool)
     upper = np.flatnonzero((lam.imag > 0) & ~real)
-    for j in np.flatnonzero((lam.imag < 0) & ~real):
-        partner = upper[np.abs(lam[upper] - lam[j].conj()) <= _CLUSTER_TOL * abs(lam[j])]
-        if partner.size == 0:
-            lone[j] = True
-            continue
-        # a genuine pair has conjugate vectors; a repeated eigenvalue has independent ones
-        a = U[:, j].conj()
-        parallel = [abs(np.vdot(U[:, p], a)) ** 2 >= (1 - 1e-6) * np.vdot(a, a).real
-                    * np.vdot(U[:, p], U[:, p]).real for p in partner]
-        lone[j] = not any(parallel)
+    lower = np.flatnonzero((lam.imag < 0) & ~real)
+    if lower.size == 0:
+        return lone
+    near = np.abs(lam[upper][None, :] - lam[lower].conj()[:, None]) \
+        <= _CLUSTER_TOL * np.abs(lam[lower])[:, None]
+    A = U[:, lower].conj()
+    B = U[:, upper]
+    gram = np.abs(B.conj().T @ A).T ** 2  # |vdot(u_p, conj u_j)|^2, (lower, upper)
+    norms_a = np.einsum("ij,ij->j", A.conj(), A).real
+    norms_b = np.einsum("ij,ij->j", B.conj(), B).real
+    parallel = gram >= (1 - 1e-6) * norms_a[:, None] * norms_b[None, :]
+    lone[lower] = ~np.any(near & parallel, axis=1)
     return lone
 
 
@@ -853,7 +859,8 @@ def _dense_operator(M, C, lu, trans, N, MN, sg, ws, dtype):
     if N is not None:
         X2 -= N @ (MN.T @ X2)
     np.multiply(X2, sg / ws, out=T[:n])
-    T[:n, n:] += np.eye(n) / ws
+    idx = np.arange(n)
+    T[idx, n + idx] += 1.0 / ws
     if N is not None:
         T[:n, n:] -= (N / ws) @ MN.T
     return T

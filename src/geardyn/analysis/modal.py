@@ -54,14 +54,25 @@ def _energy_shares(M, U, groups) -> dict[tuple[str, str], np.ndarray]:
 
 
 def _describe(shares: Mapping[tuple[str, str], np.ndarray], j: int) -> str:
-    by_motion = {m: sum(v[j] for (s, mm), v in shares.items() if mm == m) for m in MOTIONS}
-    ranked = sorted(by_motion, key=by_motion.get, reverse=True)
-    main = ranked[0]
-    shafts = [s for (s, mm), v in shares.items() if mm == main and v[j] >= 0.1 * by_motion[main]]
-    text = f"{main} ({'+'.join(shafts)})"
-    if by_motion[ranked[1]] >= 0.2:
-        text += f" with {ranked[1]} {100 * by_motion[ranked[1]]:.0f} %"
-    return text
+    return _descriptions(shares, j + 1)[j]
+
+
+def _descriptions(shares: Mapping[tuple[str, str], np.ndarray], count: int) -> tuple:
+    """The dominant motion of each of the first ``count`` modes, e.g. "torsional
+    (driving+driven)", with a secondary motion holding >= 20 % appended."""
+    by_motion = {m: sum((v[:count] for (s, mm), v in shares.items() if mm == m),
+                        np.zeros(count)) for m in MOTIONS}
+    out = []
+    for j in range(count):
+        energy = {m: float(by_motion[m][j]) for m in MOTIONS}
+        ranked = sorted(energy, key=energy.get, reverse=True)
+        main = ranked[0]
+        shafts = [s for (s, mm), v in shares.items() if mm == main and v[j] >= 0.1 * energy[main]]
+        text = f"{main} ({'+'.join(shafts)})"
+        if energy[ranked[1]] >= 0.2:
+            text += f" with {ranked[1]} {100 * energy[ranked[1]]:.0f} %"
+        out.append(text)
+    return tuple(out)
 
 
 @dataclass(frozen=True, eq=False)
@@ -322,7 +333,7 @@ class ModalResult(ResultMixin):
 
 def _rigid_motion(M, N, groups) -> tuple:
     shares = _energy_shares(M, N.astype(complex), groups)
-    return tuple(_describe(shares, j) for j in range(N.shape[1]))
+    return _descriptions(shares, N.shape[1])
 
 
 def frequency_fields(lam: np.ndarray) -> dict[str, np.ndarray]:
@@ -356,7 +367,7 @@ def result_from_spectrum(sp: _eigen.Spectrum, mats: Matrices) -> ModalResult:
         eigen_residual=sp.accuracy.eigen_residual,
         eigenvalue_error_bound=sp.accuracy.error_bound,
         energy_shares=MappingProxyType(shares),
-        dominant_motion=tuple(_describe(shares, j) for j in range(lam.size)),
+        dominant_motion=_descriptions(shares, lam.size),
         dof_map=mats.dof_map,
         speed=mats.speed,
         method=sp.method,
