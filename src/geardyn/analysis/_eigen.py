@@ -880,10 +880,12 @@ def _ncv(k: int, n: int) -> int:
 
 def _k_margin(k_wanted: int) -> int:
     """Eigenvalues asked of ARPACK beyond the 2 k_wanted of the wanted pairs: 2, so that a pair
-    cut at k still has its last wanted member (:func:`_lone_lower`).  Overdamped modes among the
-    lowest take slots too; then the count doubles (:func:`sparse_modes`).  A margin of k/4 as
-    before cost the paper's 31-mode FRF a third of its time for slots it did not need."""
-    return 2
+    cut at k still has its last wanted member (:func:`_lone_lower`), and k_wanted / 8 for
+    overdamped modes among the lowest and for a search disc that reaches past the last mode
+    kept (the count doubles when either falls short, :func:`sparse_modes`).  The former
+    k_wanted / 4 cost the paper's 31-mode FRF a quarter of its time (36 -> 28 ms); 2 alone
+    leaves its 32nd mode 317 rad/s above the 31st, inside the 376 rad/s shift."""
+    return 2 + k_wanted // 8
 
 
 def _arpack(op, v0, k: int, n: int):
