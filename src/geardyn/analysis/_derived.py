@@ -2,8 +2,9 @@
 
 A :class:`geardyn.operators.LinearModel` never changes after it is made (``at`` makes a new
 one), so the entrywise magnitudes |M|, |C|, |K| of the accuracy figures, the Frobenius norms,
-whether K is symmetric, its symmetric part and the zero-stiffness count are kept with the
-model (weakly: they go with it) instead of being recomputed by every modal or FRF call on it.
+whether K is symmetric, its symmetric part, the pattern of K + sigma C + sigma^2 M and the
+rigid-body basis (``_eigen.rigid_body_modes``) are kept with the model (weakly: they go with
+it) instead of being recomputed by every modal or FRF call on it.
 Profiled on the paper's model they were a third of ``modal(12)`` outside the ARPACK run.
 Derived matrices (as large as M, C, K together) are kept only for models up to
 :data:`KEEP_MATRICES_MAX_DOF` DOF, where the per-call overhead matters and the memory does not;

@@ -166,11 +166,6 @@ def _abs_ksym(mats):
     return derived_matrices(mats, "abs_k_sym", lambda: abs(k_symmetric_part(mats)))
 
 
-def _zero_count(mats) -> int | None:
-    """:func:`zero_stiffness_count` of the model's K_sym (once per model)."""
-    return derived(mats, "zero_count", lambda: zero_stiffness_count(k_symmetric_part(mats)))
-
-
 def _rigid_flags(X, K, absK, theta, thr):
     """Which M-orthonormal Ritz vectors are rigid: omega^2 < thr (the absolute test of
     ``rigid_tol``) or stiffness energy below _RIGID_REL of |x|^T |K| |x|, the energy the same
@@ -223,7 +218,7 @@ def kinematic_rigid_modes(mats: Matrices) -> np.ndarray | None:
         return None
     cands = [c for c in _kinematic_candidates(system, dof_map, mats.n)
              if _annihilated(mats.K, c)]
-    expected = _zero_count(mats)
+    expected = zero_stiffness_count(k_symmetric_part(mats))
     if expected is None or expected != len(cands):
         return None
     if not cands:
@@ -315,7 +310,7 @@ def iterative_rigid_modes(mats: Matrices, s: float, rigid_tol: float):
     Ksym, absK = k_symmetric_part(mats), _abs_ksym(mats)
     lu = _splu(K + (s * s) * M)
     thr = (rigid_tol * s) ** 2
-    expected = _zero_count(mats)
+    expected = zero_stiffness_count(k_symmetric_part(mats))
     b = min(n, max(8, (expected or 0) + 4))
     rng = np.random.default_rng(12345)
     while True:
