@@ -875,13 +875,13 @@ def _ncv(k: int, n: int) -> int:
 
 def _k_margin(k_wanted: int) -> int:
     """Eigenvalues asked of ARPACK beyond the 2 k_wanted of the wanted pairs: 2, so that a pair
-    cut at k still has its last wanted member (:func:`_lone_lower`), and k_wanted / 8 for
-    overdamped modes among the lowest (the count doubles when they take too many slots,
-    :func:`sparse_modes`) and for modes just above the last one kept: ARPACK's search disc
-    around the shift should reach past it (the paper's 32nd mode is 317 rad/s above its 31st,
-    within the 376 rad/s shift).  The former k_wanted / 4 cost the paper's 31-mode FRF a
-    quarter of its time (36 -> 28 ms)."""
-    return 2 + k_wanted // 8
+    cut at k still has its last wanted member (:func:`_lone_lower`), and k_wanted / 4 for
+    overdamped modes among the lowest and for modes just above the last one kept (ARPACK's
+    search disc around the shift must reach past it: the paper's 32nd mode is 317 rad/s above
+    its 31st, within the 376 rad/s shift).  Smaller margins (2, or 2 + k_wanted / 8) saved a
+    quarter of the paper's 31-mode FRF but changed the start of warm Campbell sweeps enough to
+    end a chain of warm cases early (tests/analysis/test_an_warm_sweep.py)."""
+    return 2 + k_wanted // 4
 
 
 def _arpack(op, v0, k: int, n: int):
