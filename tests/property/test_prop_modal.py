@@ -8,11 +8,14 @@ max(1e-8, 10 x geardyn's own error bound) of the oracle's (the oracle, QZ in dou
 on the same matrices, has an error of the same order as geardyn's bound), and the modal FRF
 with every mode within 1e-6 of a direct dense solve (normwise).
 
-Profiles: GEARDYN_HYPOTHESIS=slow runs 10x the examples.
+Profiles: GEARDYN_HYPOTHESIS=slow runs 10x the examples (hours on a loaded 2-core machine:
+~12 s per example at nice 15); GEARDYN_PROPERTY_REPORT=FILE keeps the outcome counts in FILE
+after every example.
 """
 
 from __future__ import annotations
 
+import json
 import os
 import sys
 from pathlib import Path
@@ -73,7 +76,13 @@ def systems(draw):
 
 
 def _note(outcome: str):
+    """Count an outcome; with GEARDYN_PROPERTY_REPORT=FILE also keep the counts in FILE (JSON)
+    after every example, so that a long slow-profile run cut short still says how far it got
+    (the teardown prints them only at the end)."""
     OUTCOMES[outcome] = OUTCOMES.get(outcome, 0) + 1
+    report = os.environ.get("GEARDYN_PROPERTY_REPORT")
+    if report:
+        Path(report).write_text(json.dumps(dict(sorted(OUTCOMES.items())), indent=2))
 
 
 @settings(BASE)
