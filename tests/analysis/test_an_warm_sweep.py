@@ -8,6 +8,8 @@ eigenpairs, by another algorithm.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -56,10 +58,22 @@ def test_warm_chain_equals_cold_solves_on_a_non_symmetric_model(reducer):
 
 def test_a_cold_solve_at_least_every_cold_every_cases(reducer):
     """The rule that lets a mode entering the wanted set from outside be found: after
-    _COLD_EVERY warm cases the next one is solved cold (warm_cases starts again from 0)."""
-    counts = [r.spectrum.warm_cases for r in _chain(reducer, 1000.0 + np.arange(_COLD_EVERY + 3))]
-    assert max(counts) == _COLD_EVERY
-    assert counts[counts.index(_COLD_EVERY) + 1] == 0
+    _COLD_EVERY consecutive warm cases the next one is solved cold (warm_cases back to 0),
+    while one case earlier a warm refinement is still allowed.  The counts are set on the
+    previous result, so the test does not hang on how many cases happen to refine warm."""
+    b = 1001.0 * RPM
+    _, second = _chain(reducer, [999.0, 1000.0])
+    assert second.spectrum.warm_cases == 1  # 1 rpm apart: refined warm
+
+    def aged(result, count):
+        return dataclasses.replace(result, spectrum=dataclasses.replace(result.spectrum,
+                                                                        warm_cases=count))
+
+    late = geardyn.modal(reducer, 18, speed=b, reuse=aged(second, _COLD_EVERY - 1))
+    assert late.spectrum.warm_cases == _COLD_EVERY
+    due = geardyn.modal(reducer, 18, speed=b, reuse=aged(second, _COLD_EVERY))
+    assert due.spectrum.warm_cases == 0 and due.spectrum.refine_state is None
+    np.testing.assert_allclose(late.eigenvalues, due.eigenvalues, rtol=1e-10)
 
 
 def test_degenerate_pairs_at_rest_fall_back_to_cold_and_stay_right():
