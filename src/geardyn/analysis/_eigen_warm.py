@@ -170,7 +170,7 @@ def _refactor(pattern, lus, lam, cols):
     pattern = pattern()
     for r in cols:
         try:
-            lus[r] = splu(pattern.at(lam[r]), permc_spec="MMD_AT_PLUS_A")
+            lus[r] = splu(pattern.at(lam[r]), permc_spec="NATURAL")
         except RuntimeError:
             return None
     return lus
