@@ -58,6 +58,8 @@ _REFRESH_AT = 4
 # (the change is of the order of the vector's error, so bigger ones cannot have reached
 # _WARM_TOL).
 _CORRECTION_TOL = 1e-8
+# Largest model factored in its own DOF order (see _refactor).
+_NATURAL_ORDER_MAX = 2000
 
 
 class PencilPattern:
@@ -168,9 +170,12 @@ def _refactor(pattern, lus, lam, cols):
     from scipy.sparse.linalg import splu
 
     pattern = pattern()
+    # small models: the model's own (banded) DOF order, a third cheaper than minimum degree;
+    # large ones: minimum degree (meshes between shafts put entries far off the band)
+    ordering = "NATURAL" if pattern.n <= _NATURAL_ORDER_MAX else "MMD_AT_PLUS_A"
     for r in cols:
         try:
-            lus[r] = splu(pattern.at(lam[r]), permc_spec="NATURAL")
+            lus[r] = splu(pattern.at(lam[r]), permc_spec=ordering)
         except RuntimeError:
             return None
     return lus
