@@ -875,13 +875,12 @@ def _ncv(k: int, n: int) -> int:
 
 def _k_margin(k_wanted: int) -> int:
     """Eigenvalues asked of ARPACK beyond the 2 k_wanted of the wanted pairs: 2, so that a pair
-    cut at k still has its last wanted member (:func:`_lone_lower`), and k_wanted / 4 for
+    cut at k still has its last wanted member (:func:`_lone_lower`), and k_wanted / 8 for
     overdamped modes among the lowest and for modes just above the last one kept (ARPACK's
     search disc around the shift must reach past it: the paper's 32nd mode is 317 rad/s above
-    its 31st, within the 376 rad/s shift).  Smaller margins (2, or 2 + k_wanted / 8) saved a
-    quarter of the paper's 31-mode FRF but changed the start of warm Campbell sweeps enough to
-    end a chain of warm cases early (tests/analysis/test_an_warm_sweep.py)."""
-    return 2 + k_wanted // 4
+    its 31st, within the 376 rad/s shift, so 2 alone doubles the count).  The former
+    k_wanted / 4 cost the paper's 31-mode FRF a quarter of its time."""
+    return 2 + k_wanted // 8
 
 
 def _arpack(op, v0, k: int, n: int):
