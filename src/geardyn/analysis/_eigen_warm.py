@@ -233,13 +233,7 @@ def refine_spectrum(mats, lam0, U0, V0, symmetric: bool, previous: RefineState |
     steps = np.zeros(lam.size, dtype=int)
     todo = np.arange(lam.size)
     while todo.size and steps[todo[0]] < _MAX_STEPS:
-        small = _correct(lus, U, todo, terms.residual(lam[todo], YU[:, todo]), "N")
-        YU[:, todo] = terms.products(U[:, todo])
-        if not symmetric:
-            small &= _correct(lus, V, todo, terms.residual(lam[todo], YV[:, todo]), "T")
-            YV[:, todo] = terms.products(V[:, todo], True)
-        new = _rayleigh(terms.n, lam[todo], V[:, todo], YU[:, todo])
-        lam[todo] = np.where(real[todo], new.real + 0j, new)
+        small = _step(terms, lus, lam, (U, YU), (V, YV), todo, symmetric, real)
         steps[todo] += 1
         if not np.all(np.isfinite(lam[todo])):
             return None
@@ -257,6 +251,21 @@ def refine_spectrum(mats, lam0, U0, V0, symmetric: bool, previous: RefineState |
         return None
     U[:, real], V[:, real] = _real_phase(U[:, real]), _real_phase(V[:, real])
     return lam, U, (U if symmetric else V), RefineState(tuple(lus), steps)
+
+
+def _step(terms, lus, lam, right, left, cols, symmetric: bool, real) -> np.ndarray:
+    """One residual inverse iteration step of the modes ``cols``: vectors, their products
+    (``right`` = (U, YU), ``left`` = (V, YV)) and ``lam`` updated in place; whether each
+    vector's direction changed by less than _CORRECTION_TOL."""
+    (U, YU), (V, YV) = right, left
+    small = _correct(lus, U, cols, terms.residual(lam[cols], YU[:, cols]), "N")
+    YU[:, cols] = terms.products(U[:, cols])
+    if not symmetric:
+        small &= _correct(lus, V, cols, terms.residual(lam[cols], YV[:, cols]), "T")
+        YV[:, cols] = terms.products(V[:, cols], True)
+    new = _rayleigh(terms.n, lam[cols], V[:, cols], YU[:, cols])
+    lam[cols] = np.where(real[cols], new.real + 0j, new)
+    return small
 
 
 def _correct(lus, X, cols, R, trans: str) -> np.ndarray:
