@@ -23,7 +23,6 @@ import numpy as np
 
 from .errors import AnalysisError, TooFewModesError
 
-_RPM = 2 * np.pi / 60
 # Speeds per block handed to a worker: small enough for steady progress, large enough that
 # each block's cold first speed and its transfer stay a small share of the work.
 _BLOCK = 50
@@ -63,13 +62,15 @@ def solve_block(model, speeds_rpm: np.ndarray, n_pool: int, n_req: int, method: 
     report : callable, optional
         Called with no argument after each speed (progress of a serial sweep).
     """
+    from geardyn.results import rpm_to_rad_s
+
     from .modal import modal
 
     out, previous = [], None
     for rpm in speeds_rpm:
         while True:
             try:
-                previous = modal(model, n_pool, speed=float(rpm) * _RPM, method=method,
+                previous = modal(model, n_pool, speed=float(rpm_to_rad_s(rpm)), method=method,
                                  reuse=previous)
                 break
             except TooFewModesError:
