@@ -10,7 +10,8 @@ with every mode within 1e-6 of a direct dense solve (normwise).
 
 Profiles: GEARDYN_HYPOTHESIS=slow runs 10x the examples (hours on a loaded 2-core machine:
 ~12 s per example at nice 15); GEARDYN_PROPERTY_REPORT=FILE keeps the outcome counts in FILE
-after every example.
+after every example; GEARDYN_PROPERTY_EXAMPLES=N sets the example count (with pytest's
+--hypothesis-seed, a long run splits into independent shards, one per core).
 """
 
 from __future__ import annotations
@@ -42,6 +43,8 @@ settings.register_profile("geardyn-modal-slow", max_examples=2000, deadline=None
 # the oracle is a dense QZ of 12 x elements states: 200 elements (2400 states) only when slow
 MAX_ELEMENTS = 200 if PROFILE == "slow" else 60
 BASE = settings.get_profile("geardyn-modal-slow" if PROFILE == "slow" else "geardyn-modal-ci")
+if os.environ.get("GEARDYN_PROPERTY_EXAMPLES"):
+    BASE = settings(BASE, max_examples=int(os.environ["GEARDYN_PROPERTY_EXAMPLES"]))
 
 STEEL = Material(2.1e11, 0.3, 7850.0)
 OUTCOMES: dict[str, int] = {}
