@@ -35,6 +35,8 @@ from .errors import AnalysisError, TooFewModesError
 
 # Largest system refined by the dense path when the sparse result fails its accuracy checks.
 _DENSE_REFINE_MAX = 3000
+# A sparse result that fails its checks has its modes above 1 / this of a threshold refined.
+_POLISH_MARGIN = 100.0
 # Real eigenvalues are those with |Im| below this fraction of |lambda|.
 _REAL_TOL = 1e-10
 # Eigenvalues closer than this (relative) are biorthonormalised together as one cluster.
@@ -1025,11 +1027,16 @@ def solve(mats: Matrices, n_modes, method: str = "auto", *, shift=None, target_h
     if method == "sparse":
         if warm is not None and target_hz is None:
             warmed = _warm_spectrum(problem, warm)
+            if warmed is not None and warmed[0][-1].failure() is not None:
+                warmed = _polished_spectrum(problem, warmed[0])[0], warmed[1]
             if warmed is not None and warmed[0][-1].failure() is None:
                 return _spectrum(problem, warmed[0], cinv, "sparse",
                                  warm=(warm.warm_cases + 1, warmed[1]))
         found = _sparse_spectrum(problem)
         tried.append("the sparse solve")
+        if found is not None and found[-1].failure() is not None:
+            found, polished = _polished_spectrum(problem, found)
+            tried.extend(polished)
         if found is not None and found[-1].failure() is None:
             return _spectrum(problem, found, cinv, "sparse")
         if mats.n > _DENSE_REFINE_MAX:
@@ -1109,6 +1116,31 @@ def _warm_spectrum(p: _Problem, warm: Spectrum):
     state = state.reordered(order)
     lam, U, V, acc = _finish(p, lam[order], U[:, order], V[:, order])
     return (lam, U, V, None, -p.s, False, acc), state
+
+
+def _polished_spectrum(p: _Problem, found):
+    """(found, what was tried): a sparse result that failed its checks with its modes whose
+    error bound or backward error is over 1/_POLISH_MARGIN of its threshold refined at their
+    own eigenvalues (:func:`._eigen_warm.polish_modes`; the margin keeps the result clear of
+    the threshold, so that the neighbouring cases of a sweep pass too), when that converges;
+    else ``found`` unchanged.  The modes keep their order (each moves by far less than the
+    distance to its neighbours)."""
+    from ._accuracy import MAX_EIGEN_RESIDUAL, MAX_ERROR_BOUND
+    from ._eigen_warm import polish_modes
+
+    lam, U, V, lu, sigma, complete, _ = found
+    with np.errstate(all="ignore"):
+        eta, bound = mode_accuracy(p.mats, lam, U, V, same_vectors=p.symmetric)
+    bad = np.flatnonzero(~((bound <= MAX_ERROR_BOUND / _POLISH_MARGIN)
+                           & (eta <= MAX_EIGEN_RESIDUAL / _POLISH_MARGIN)))
+    if bad.size == 0 or not np.all(np.isfinite(lam)):
+        return found, []
+    tried = [f"refining {bad.size} of its modes by residual inverse iteration"]
+    polished = polish_modes(p.mats, lam, U, V, p.symmetric, bad)
+    if polished is None:
+        return found, tried
+    lam, U, V, acc = _finish(p, *polished)
+    return (lam, U, V, lu, sigma, complete, acc), tried
 
 
 def _dense_spectrum(p: _Problem):

@@ -301,3 +301,26 @@ def _moved_too_far(tau: np.ndarray, lam: np.ndarray) -> bool:
         if not abs(lam[r] - tau[r]) < _MOVE_FRACTION * gap:
             return True
     return False
+
+
+def polish_modes(mats, lam, U, V, symmetric: bool, cols: np.ndarray):
+    """(lam, U, V) with the modes ``cols`` refined by residual inverse iteration, each with a
+    new factor at its own eigenvalue, or None when one does not converge or moves by more than
+    _MOVE_FRACTION of the distance to its nearest neighbour.
+
+    For the pairs of a cold solve whose residual is too large for their conditioning: ARPACK
+    converges each Ritz value to a tolerance relative to the shift-inverted eigenvalue
+    1 / (lambda - sigma), so the modes far above the shift, e.g. a slender shaft's torsion
+    modes among its bending modes, come out with backward errors ~1e-12, which a condition
+    number of ~1e5 turns into an eigenvalue error bound above the threshold; one or two
+    steps at the mode's own eigenvalue bring the backward error to rounding level."""
+    cols = np.asarray(cols, dtype=int)
+    found = refine_spectrum(mats, lam[cols], U[:, cols], V[:, cols], symmetric)
+    if found is None:
+        return None
+    lam_new, U_new, V_new = np.array(lam, dtype=complex), U.astype(complex), V.astype(complex)
+    lam_new[cols], U_new[:, cols] = found[0], found[1]
+    V_new[:, cols] = found[2]
+    if _moved_too_far(np.asarray(lam, dtype=complex), lam_new):
+        return None
+    return lam_new, U_new, (U_new if symmetric else V_new)
