@@ -77,18 +77,38 @@ def test_a_cold_solve_at_least_every_cold_every_cases(reducer):
 
 
 def test_degenerate_pairs_at_rest_fall_back_to_cold_and_stay_right():
-    """At 0 rpm the Jeffcott-like rotor's y and z modes are equal pairs whose basis the solver
+    """At 0 rpm the paper rotor's y and z modes are near-equal pairs whose basis the solver
     picks arbitrarily; a small speed splits them and turns their vectors into whirling
-    combinations: refining them one by one would let both members of a pair converge to one
-    eigenvalue.  The warm path refuses (the moves exceed a quarter of the pair's gap) and the
-    cold solve answers; the result equals a fresh solve (1e-10)."""
+    combinations: refining them one by one lets both members of a pair converge to one
+    eigenvalue.  The warm path refuses that case (neither ends nearer its own start than the
+    other's by the factor _MOVE_FRACTION) and the cold solve answers; once split, the pairs
+    move apart and are refined warm.  Every result equals a fresh cold solve of its own speed
+    (eigenvalues to 1e-10, MAC to 1 - 1e-10)."""
     system = geardyn.examples.saxena2017()
     model = assemble(system)
-    chain = _chain(model, [0.0, 1.0, 2.0], n_modes=12)
-    assert [r.spectrum.warm_cases for r in chain] == [0, 0, 0]
-    for rpm, res in zip([0.0, 1.0, 2.0], chain):
+    speeds = [0.0, 1.0, 2.0, 3.0]
+    chain = _chain(model, speeds, n_modes=12)
+    assert [r.spectrum.warm_cases for r in chain][:2] == [0, 0]
+    assert chain[-1].spectrum.warm_cases > 0
+    for rpm, res in zip(speeds, chain):
         fresh = geardyn.modal(model, 12, speed=rpm * RPM)
         np.testing.assert_allclose(res.eigenvalues, fresh.eigenvalues, rtol=1e-10)
+        a, b = res.right_vectors, fresh.right_vectors
+        mac = np.abs(np.sum(a.conj() * b, axis=0)) ** 2 / (
+            np.sum(np.abs(a) ** 2, axis=0) * np.sum(np.abs(b) ** 2, axis=0))
+        assert mac.min() > 1 - 1e-10
+
+
+def test_two_modes_caught_by_one_eigenvalue_are_refused():
+    """The swap guard alone (_moved_too_far): two starts 1 apart that both end at the same
+    value are refused, as is a mode that ends nearer another's start; two modes moving apart
+    by up to their gap are accepted."""
+    from geardyn.analysis._eigen_warm import _moved_too_far
+
+    tau = np.array([10.0 + 100j, 11.0 + 100j, 30.0 + 200j])
+    assert _moved_too_far(tau, np.array([10.5 + 100j, 10.5 + 100j, 30 + 200j]))
+    assert _moved_too_far(tau, np.array([10.0 + 100j, 10.2 + 100j, 30 + 200j]) + [0.8, 0, 0])
+    assert not _moved_too_far(tau, np.array([9.5 + 100j, 11.5 + 100j, 30 + 200j]))
 
 
 def test_campbell_in_two_worker_processes_equals_the_serial_sweep(reducer):

@@ -24,9 +24,9 @@ is P(lambda) u = 0 of the *new* matrices whatever the LU), so a mode's factor is
 next case while the mode converges in at most _REUSE_STEPS steps.
 
 A mode is accepted when the backward errors of u and v, computed with the full matrices, are
-below _WARM_TOL.  The case is accepted only when every mode converged, no two modes converged
-to the same eigenvalue, and every eigenvalue moved by less than _MOVE_FRACTION of the distance
-from tau_r to its nearest neighbour (so modes cannot have swapped).  Otherwise, and at least
+below _WARM_TOL.  The case is accepted only when every mode converged and every eigenvalue
+ended nearer its own start than any other start by a factor 1 / _MOVE_FRACTION (so no two
+modes converged to the same eigenvalue, and modes cannot have swapped).  Otherwise, and at least
 every _COLD_EVERY cases (so that a mode that enters the wanted set from outside is found, as the
 cold path would find it), the caller solves the case cold.  Whatever the path, the modes then
 pass the same accuracy checks as every other result (:func:`geardyn.analysis._eigen._finish`).
@@ -45,9 +45,10 @@ _WARM_TOL = 1e-11
 # Residual inverse iteration steps per mode before the case is given to the cold path (a step
 # is two solves, ~1/15 of a new factor for a small model: factors are kept, steps spent).
 _MAX_STEPS = 8
-# A mode may move by at most this fraction of the distance from its start to its nearest
-# neighbour; more, and it may have been caught by the neighbour's eigenvalue.
-_MOVE_FRACTION = 0.25
+# A mode's eigenvalue must end at most this fraction as far from its own start as from any
+# other mode's start (see _moved_too_far); farther, and it may have been caught by the other
+# mode's eigenvalue.
+_MOVE_FRACTION = 0.5
 # At least every this many consecutive warm cases, one is solved cold.
 _COLD_EVERY = 16
 # A mode's factor is kept for the next case when the mode converged in at most this many steps;
@@ -292,21 +293,25 @@ def _real_phase(X: np.ndarray) -> np.ndarray:
 
 
 def _moved_too_far(tau: np.ndarray, lam: np.ndarray) -> bool:
-    """Some eigenvalue moved by more than _MOVE_FRACTION of its start's distance to the
-    nearest other start (their conjugates included), or two converged to one value."""
+    """Some eigenvalue ended farther from its own start than _MOVE_FRACTION x its distance to
+    the nearest other start (conjugates included, its own excepted).  This lets two modes move
+    apart, as a pair's forward and backward whirl do with speed, by up to their gap, and a mode
+    move towards a neighbour by a third of theirs; it excludes two modes converged to one
+    eigenvalue (each would have to be nearer its own start than the other's by that factor)
+    and swapped modes."""
     starts = np.concatenate([tau, tau.conj()])
     for r in range(tau.size):
         others = np.delete(starts, [r, r + tau.size])  # itself and its own conjugate
-        gap = np.min(np.abs(others - tau[r])) if others.size else np.inf
-        if not abs(lam[r] - tau[r]) < _MOVE_FRACTION * gap:
+        if others.size and not abs(lam[r] - tau[r]) < _MOVE_FRACTION * np.min(
+                np.abs(others - lam[r])):
             return True
     return False
 
 
 def polish_modes(mats, lam, U, V, symmetric: bool, cols: np.ndarray):
     """(lam, U, V) with the modes ``cols`` refined by residual inverse iteration, each with a
-    new factor at its own eigenvalue, or None when one does not converge or moves by more than
-    _MOVE_FRACTION of the distance to its nearest neighbour.
+    new factor at its own eigenvalue, or None when one does not converge or moves too far
+    (:func:`_moved_too_far`).
 
     For the pairs of a cold solve whose residual is too large for their conditioning: ARPACK
     converges each Ritz value to a tolerance relative to the shift-inverted eigenvalue
