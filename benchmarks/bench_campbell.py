@@ -64,10 +64,10 @@ def _sweep(system, n_speeds: int, n_modes: int, max_rpm: float, progress: bool,
             "workers": workers, "warm": warm, "eigenvalues": res.eigenvalues}
 
 
-def _workers(text: str, n_speeds: int):
+def _workers(text: str, n_speeds: int, n_dof: int):
     from geardyn.analysis._campbell_sweep import worker_count
 
-    return worker_count(text if text == "auto" else int(text), n_speeds)
+    return worker_count(text if text == "auto" else int(text), n_speeds, n_dof)
 
 
 def _compare(system, n_speeds: int, n_modes: int, max_rpm: float) -> dict:
@@ -118,7 +118,7 @@ def main(argv=None) -> int:
     cold = _sweep(system, args.cold, args.modes, args.max_rpm, progress=False, warm=False)
     print(f"cold (every speed by ARPACK from scratch): {args.cold} speeds, "
           f"{cold['ms_per_speed']:.1f} ms per speed")
-    runs = [("serial", 1), (f"workers={args.workers}", _workers(args.workers, args.speeds))]
+    runs = [("serial", 1), (f"workers={args.workers}", _workers(args.workers, args.speeds, n_dof))]
     for label, workers in runs if runs[1][1] != 1 else runs[:1]:
         run = _sweep(system, args.speeds, args.modes, args.max_rpm,
                      progress=sys.stderr.isatty(), workers=workers)

@@ -112,7 +112,7 @@ def test_two_modes_caught_by_one_eigenvalue_are_refused():
 
 
 def test_campbell_in_two_worker_processes_equals_the_serial_sweep(reducer):
-    """60 speeds = two blocks of the worker split: the same branches as the serial sweep
+    """60 speeds = two blocks of 30 (split evenly): the same branches as the serial sweep
     (each block's first speed is solved cold there, warm here: round-off apart)."""
     speeds = np.linspace(0.0, 1200.0, 60)
     serial = campbell(geardyn.examples.two_stage_reducer(), speeds, 6)
@@ -125,3 +125,16 @@ def test_campbell_in_two_worker_processes_equals_the_serial_sweep(reducer):
 def test_bad_worker_counts_are_refused(workers):
     with pytest.raises(AnalysisError, match="workers="):
         campbell(geardyn.examples.saxena2017(), [0.0, 100.0], 4, workers=workers)
+
+
+def test_auto_worker_count_follows_the_work(monkeypatch):
+    """"auto" starts workers when speeds x DOF >= 80 000 (a worker's ~1 s start-up is then a
+    small share), one per CPU up to 4 and at most one per 8 speeds."""
+    from geardyn.analysis import _campbell_sweep as sweep
+
+    monkeypatch.setattr(sweep.os, "cpu_count", lambda: 8)
+    assert sweep.worker_count("auto", 20, 186) == 1  # 3 720: a small model's short sweep
+    assert sweep.worker_count("auto", 1500, 186) == 4
+    assert sweep.worker_count("auto", 20, 10250) == 2  # 8 speeds per worker at least
+    assert sweep.worker_count("auto", 4, 100_000) == 1
+    assert sweep.worker_count(3, 20, 186) == 3  # an explicit count is kept

@@ -143,7 +143,7 @@ def test_workers_must_be_a_positive_integer_or_auto(value):
 
 def test_workers_give_the_serial_answer():
     """Two worker processes (two blocks of speeds) print the same JSON as one process (the
-    frequencies to 6 digits: each block's first speed is solved cold there, warm here)."""
+    numbers to 1e-9: each block's first speed is solved cold there, warm here)."""
     speeds = "0:60000:60"
     one = json.loads(run("campbell", "saxena2017", "--speeds", speeds, "--workers", "1",
                          "--json").stdout)
@@ -152,4 +152,8 @@ def test_workers_give_the_serial_answer():
     f1 = [m["frequency_hz"] for m in one["modes"]]
     f2 = [m["frequency_hz"] for m in two["modes"]]
     np.testing.assert_allclose(f2, f1, rtol=1e-9)
-    assert one["critical_speeds"] == two["critical_speeds"]
+    c1, c2 = one["critical_speeds"], two["critical_speeds"]
+    assert [{k: v for k, v in c.items() if not isinstance(v, float)} for c in c1] == \
+        [{k: v for k, v in c.items() if not isinstance(v, float)} for c in c2]
+    for key in ("speed_rpm", "frequency_hz"):
+        np.testing.assert_allclose([c[key] for c in c2], [c[key] for c in c1], rtol=1e-9)

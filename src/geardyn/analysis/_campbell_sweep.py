@@ -3,7 +3,8 @@
 Each speed is one eigen-problem; consecutive speeds share what does not change (the default
 shift, the rigid-body basis when K keeps its null space) and each starts from the previous
 speed's modes (``geardyn.modal(..., reuse=previous)``, :mod:`._eigen_warm`).  The speeds are
-independent otherwise, so with ``workers > 1`` contiguous blocks of speeds are solved in
+independent otherwise, so with ``workers > 1`` contiguous blocks of speeds (at most _BLOCK, and at least one per
+worker) are solved in
 worker processes (a ``multiprocessing`` pool with the "spawn" start method: no fork of a
 process whose BLAS runs threads; Ctrl-C stops the workers too), each block starting cold at
 its first speed, and the modes are
@@ -23,13 +24,16 @@ import numpy as np
 
 from .errors import AnalysisError, TooFewModesError
 
-# Speeds per block handed to a worker: small enough for steady progress, large enough that
-# each block's cold first speed and its transfer stay a small share of the work.
+# Most speeds per block handed to a worker: small enough for steady progress, large enough that
+# each block's cold first speed and its transfer stay a small share of the work.  Fewer speeds
+# than workers x _BLOCK are split evenly, so that every worker has a block.
 _BLOCK = 50
-# Most worker processes the default ``workers="auto"`` starts, and the fewest speeds that are
-# worth starting them for (a worker takes ~1 s to start: it imports numpy, scipy, geardyn).
+# Most worker processes the default ``workers="auto"`` starts, and the least work (speeds x
+# DOF) worth starting them for: a worker takes ~1 s to start (it imports numpy, scipy,
+# geardyn), about 400 speeds of a 200-DOF model or 8 of a 10 000-DOF one.
 _AUTO_MAX_WORKERS = 4
-_AUTO_MIN_SPEEDS = 400
+_AUTO_MIN_WORK = 80_000
+_AUTO_MIN_SPEEDS = 8
 
 
 @dataclass(frozen=True)
@@ -88,12 +92,14 @@ def solve_block(model, speeds_rpm: np.ndarray, n_pool: int, n_req: int, method: 
     return out
 
 
-def worker_count(workers, n_speeds: int) -> int:
-    """The number of processes for ``workers`` (an int >= 1 or "auto")."""
+def worker_count(workers, n_speeds: int, n_dof: int) -> int:
+    """The number of processes for ``workers`` (an int >= 1 or "auto": one per CPU up to
+    _AUTO_MAX_WORKERS when the sweep is worth it, n_speeds x n_dof >= _AUTO_MIN_WORK)."""
     if isinstance(workers, str) and workers == "auto":
-        if n_speeds < _AUTO_MIN_SPEEDS:
+        if n_speeds * n_dof < _AUTO_MIN_WORK or n_speeds < _AUTO_MIN_SPEEDS:
             return 1
-        return max(1, min(_AUTO_MAX_WORKERS, os.cpu_count() or 1, n_speeds // _BLOCK))
+        return max(1, min(_AUTO_MAX_WORKERS, os.cpu_count() or 1,
+                          n_speeds // _AUTO_MIN_SPEEDS))
     if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1:
         raise AnalysisError(f"workers={workers!r}: must be an int >= 1 or 'auto'")
     return int(workers)
@@ -101,8 +107,9 @@ def worker_count(workers, n_speeds: int) -> int:
 
 def solve_speeds(model, speeds_rpm: np.ndarray, n_pool: int, n_req: int, method: str,
                  workers: int, report) -> list[SpeedModes]:
-    """:func:`solve_block` over all speeds: here (``workers == 1``) or in blocks of _BLOCK
-    speeds on ``workers`` processes; ``report(done, total)`` after each speed or block."""
+    """:func:`solve_block` over all speeds: here (``workers == 1``) or in blocks of at most
+    _BLOCK speeds on ``workers`` processes; ``report(done, total)`` after each speed or
+    block."""
     total = speeds_rpm.size
     if workers == 1:
         done = [0]
@@ -114,8 +121,9 @@ def solve_speeds(model, speeds_rpm: np.ndarray, n_pool: int, n_req: int, method:
         return solve_block(model, speeds_rpm, n_pool, n_req, method, tick)
     from multiprocessing import get_context
 
-    starts = list(range(0, total, _BLOCK))
-    tasks = [(a, model, speeds_rpm[a:a + _BLOCK], n_pool, n_req, method) for a in starts]
+    size = min(_BLOCK, -(-total // workers))
+    starts = list(range(0, total, size))
+    tasks = [(a, model, speeds_rpm[a:a + size], n_pool, n_req, method) for a in starts]
     blocks, done = {}, 0
     # workers ignore SIGINT: Ctrl-C reaches this process, which stops them all (terminate)
     pool = get_context("spawn").Pool(workers, initializer=_ignore_sigint)

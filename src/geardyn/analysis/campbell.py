@@ -514,9 +514,10 @@ def campbell(system, speeds_rpm, n_modes: int = 12, *, reference_shaft: str | No
         Processes that solve the speeds (default 1: this process).  With more, blocks of
         consecutive speeds are solved in worker processes and tracked here afterwards; the
         result equals the serial one to round-off (see
-        :mod:`geardyn.analysis._campbell_sweep`).  "auto": up to 4, one per CPU, for sweeps
-        of 400 speeds or more, else 1.  Scripts that use workers > 1 need the usual
-        ``if __name__ == "__main__":`` guard (the workers are started by "spawn").
+        :mod:`geardyn.analysis._campbell_sweep`).  "auto": up to 4, one per CPU, when speeds
+        x DOF >= 80 000 (400 speeds of a 200-DOF model, 8 of a 10 000-DOF one), else 1.
+        Scripts that use workers > 1 need the usual ``if __name__ == "__main__":`` guard
+        (the workers are started by "spawn").
 
     Returns a :class:`CampbellResult`; frequencies in Hz, speeds in rpm.
     """
@@ -542,7 +543,7 @@ def campbell(system, speeds_rpm, n_modes: int = 12, *, reference_shaft: str | No
     lat = _lateral_pairs(assembled.dof_map, assembled.M, ratios)
     M = assembled.M
 
-    n_workers = worker_count(workers, n.size)
+    n_workers = worker_count(workers, n.size, assembled.n_dof)
     track = _Tracking(n.size, n_req, M, lat)
     # the tracking's small products (MAC, assignment) as the solves: single-threaded BLAS
     # (see ._threads: threaded BLAS on a busy 2-core machine made every speed 6x slower)

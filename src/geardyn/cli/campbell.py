@@ -68,7 +68,8 @@ def _parse_speeds(text: str):
 @click.option("--workers", "workers", default="auto", metavar="N|auto", show_default=True,
               callback=lambda ctx, param, value: _parse_workers(value),
               help="Processes that solve the speeds: an integer >= 1, or auto (one per CPU, "
-                   "up to 4, for 400 speeds or more; else 1). The result is the same.")
+                   "up to 4, when speeds x DOF >= 80 000, e.g. 400 speeds of a 200-DOF model; else "
+                   "1). The result is the same.")
 @output_options(csv="Write one row per speed and branch: speed_rpm, mode, frequency_hz, "
                     "damping_ratio, whirl, whirl_index (the keys of CampbellResult.to_dict).",
                 plot="Plot the Campbell diagram to an image",
