@@ -40,7 +40,7 @@ def _chain(model, speeds_rpm, n_modes=18):
 def test_warm_chain_equals_cold_solves_on_a_non_symmetric_model(reducer):
     """2 rpm steps at 400-440 rpm: most cases are refined warm, and every one equals the cold
     solve of its own speed (eigenvalues to 1e-10, the vectors' MAC to 1 - 1e-10), with backward
-    errors at the cold path's level."""
+    errors below 1e-10 and biorthonormality residuals below 1e-7 (the threshold is 1e-6)."""
     speeds = 400.0 + 2.0 * np.arange(21)
     chain = _chain(reducer, speeds)
     warm = [r.spectrum.warm_cases > 0 for r in chain]
@@ -53,7 +53,8 @@ def test_warm_chain_equals_cold_solves_on_a_non_symmetric_model(reducer):
             np.sum(np.abs(a) ** 2, axis=0) * np.sum(np.abs(b) ** 2, axis=0))
         assert mac.min() > 1 - 1e-10
         assert res.eigen_residual < 1e-10
-        assert max(res.biorthonormality_residuals) < 1e-8
+        # warm vectors stop at backward errors <= _WARM_TOL: biorthonormal to ~1e-8 (cold ~1e-10)
+        assert max(res.biorthonormality_residuals) < 1e-7
 
 
 def test_a_cold_solve_at_least_every_cold_every_cases(reducer):
@@ -138,3 +139,21 @@ def test_auto_worker_count_follows_the_work(monkeypatch):
     assert sweep.worker_count("auto", 20, 10250) == 2  # 8 speeds per worker at least
     assert sweep.worker_count("auto", 4, 100_000) == 1
     assert sweep.worker_count(3, 20, 186) == 3  # an explicit count is kept
+
+
+def test_starts_are_extrapolated_linearly_in_speed():
+    """_extrapolated: eigenvalues through the two previous cases to the new speed (a line is
+    reproduced exactly), vectors phase-aligned before (a vector that only changed its phase
+    extrapolates to itself), and the plain previous modes when the step is not forward."""
+    from geardyn.analysis._eigen_warm import RefineState, _extrapolated
+
+    rng = np.random.default_rng(0)
+    u = rng.standard_normal((6, 1)) + 1j * rng.standard_normal((6, 1))
+    u /= np.linalg.norm(u)
+    lam_b, lam_k = np.array([1.0 + 10j]), np.array([1.5 + 11j])
+    state = RefineState((None,), np.array([1]), (lam_b, u * 1j, u * 1j), (10.0, 20.0))
+    lam, U, V = _extrapolated(lam_k, u, u, state, 40.0)  # two steps ahead
+    np.testing.assert_allclose(lam, [2.5 + 13j], rtol=1e-15)
+    assert abs(abs(np.vdot(U[:, 0], u[:, 0])) - 1) < 1e-14
+    lam2, U2, _ = _extrapolated(lam_k, u, u, state, 15.0)  # backwards: no extrapolation
+    assert lam2 is lam_k and U2 is u

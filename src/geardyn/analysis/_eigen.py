@@ -73,6 +73,7 @@ class Spectrum:
     # and the factors the last of them used (._eigen_warm.RefineState)
     warm_cases: int = 0
     refine_state: Any = None
+    speed: float = 0.0  # the reference shaft's speed of the matrices solved [rad/s]
 
 
 # Above this many DOF the default shift is capped by the first-flexible-mode estimate and the
@@ -1108,7 +1109,8 @@ def _warm_spectrum(p: _Problem, warm: Spectrum):
     if warm.method != "sparse" or warm.U.shape[0] != mats.n or warm.warm_cases >= _COLD_EVERY \
             or int(np.sum(warm.lam.imag > 0)) != p.n_modes or warm.rigid_kind != p.kind:
         return None
-    found = refine_spectrum(mats, warm.lam, warm.U, warm.V, p.symmetric, warm.refine_state)
+    found = refine_spectrum(mats, warm.lam, warm.U, warm.V, p.symmetric, warm.refine_state,
+                            speed0=warm.speed)
     if found is None:
         return None
     lam, U, V, state = found
@@ -1173,4 +1175,5 @@ def _spectrum(p: _Problem, found, cinv, method: str, warm=(0, None)) -> Spectrum
     return Spectrum(lam=lam, U=U, V=V, rigid=p.N, rigid_kind=p.kind, rigid_cinv=cinv,
                     shift=sigma, method=method, complete=complete,
                     residuals=acc.biorthonormality, lu=lu, accuracy=acc,
-                    warm_cases=warm[0], refine_state=warm[1])
+                    warm_cases=warm[0], refine_state=warm[1],
+                    speed=float(getattr(p.mats, "speed", 0.0)))

@@ -17,7 +17,12 @@ vectors (u_r, v_r), is refined on its own:
   iteration u <- P(tau)^-1 P'(tau) u would converge to a vector that is only a first-order
   approximation of it, with backward errors stuck near 1e-10);
 * the eigenvalue from the two-sided Rayleigh functional: the root of v^T P(lambda) u = 0
-  nearest the current one.
+  nearest the current one (also before the first step, so that the first residual is taken
+  at the start vectors' own value at the new matrices).
+
+From the third case of a sweep on, the starts (tau_r and the vectors) are extrapolated linearly
+in speed through the two cases before (:func:`_extrapolated`): the error of the start, and so
+the number of steps, is then second order in the speed step.
 
 The iteration converges with the LU of a nearby matrix too (only more slowly: its fixed point
 is P(lambda) u = 0 of the *new* matrices whatever the LU), so a mode's factor is kept for the
@@ -40,8 +45,10 @@ import numpy as np
 
 # Backward error (||P(lambda) u|| over the size of the terms acting on u) below which a refined
 # mode is accepted: far below the accuracy threshold (1e-8), so that a warm result equals a
-# cold one (whose pairs have ~1e-16) to ~1e-11 relative.
-_WARM_TOL = 1e-11
+# cold one (whose pairs have ~1e-16) to ~1e-11 relative in its eigenvalues; its vectors, whose
+# error is this over the relative gap to the nearest mode, are biorthonormal to ~1e-8 (the
+# threshold is 1e-6).
+_WARM_TOL = 1e-12
 # Residual inverse iteration steps per mode before the case is given to the cold path (a step
 # is two solves, ~1/15 of a new factor for a small model: factors are kept, steps spent).
 _MAX_STEPS = 8
@@ -56,9 +63,9 @@ _COLD_EVERY = 16
 _REUSE_STEPS = 3
 _REFRESH_AT = 4
 # Relative change of a vector's direction in a step below which its backward error is computed
-# (the change is of the order of the vector's error, so bigger ones cannot have reached
-# _WARM_TOL).
-_CORRECTION_TOL = 1e-8
+# (a bigger change means a start far from the mode; the vector after a step of 1e-4 is often
+# converged already: its error is the change times the rate, |lambda - tau| / gap).
+_CORRECTION_TOL = 1e-4
 # Largest model factored in its own DOF order (see _refactor).
 _NATURAL_ORDER_MAX = 2000
 
@@ -184,18 +191,50 @@ def _refactor(pattern, lus, lam, cols):
 
 @dataclass(frozen=True)
 class RefineState:
-    """What a refined case hands to the next one: the factors it used and how many steps each
-    mode took with them."""
+    """What a refined case hands to the next one: the factors it used, how many steps each
+    mode took with them, and the modes it started from (the case before it: ``start`` =
+    (lam, U, V)) with the speeds [rad/s] of that case and of this one, for the next case's
+    extrapolated start (:func:`_extrapolated`)."""
 
     lus: tuple
     steps: np.ndarray
+    start: tuple | None = None
+    speeds: tuple[float, float] | None = None
 
     def reordered(self, order: np.ndarray) -> "RefineState":
         """The same state with its modes in ``order``."""
-        return RefineState(tuple(self.lus[i] for i in order), self.steps[order])
+        start = None if self.start is None else (self.start[0][order], self.start[1][:, order],
+                                                 self.start[2][:, order])
+        return RefineState(tuple(self.lus[i] for i in order), self.steps[order], start,
+                           self.speeds)
 
 
-def refine_spectrum(mats, lam0, U0, V0, symmetric: bool, previous: RefineState | None = None):
+def _extrapolated(lam, U, V, previous: RefineState | None, speed: float):
+    """Starts for the new case: linear extrapolation through this case's modes (lam, U, V)
+    and the ones of the case before (``previous.start``), in speed when the speed changes
+    (else one step of the same size), the vectors' phases aligned first; the modes unchanged
+    when there is no case before.  A start is only a start: the iteration converges to the
+    mode whatever it is, only faster from a better one (the error of a linear extrapolation
+    is second order in the step)."""
+    if previous is None or previous.start is None or previous.start[0].shape != lam.shape:
+        return lam, U, V
+    (lam_b, U_b, V_b), (speed_b, speed_k) = previous.start, previous.speeds
+    t = 1.0 if speed_k == speed_b else (speed - speed_k) / (speed_k - speed_b)
+    if not (np.isfinite(t) and 0 < t <= 2):
+        return lam, U, V
+
+    def ahead(X, X_b):
+        X_b = X_b / np.linalg.norm(X_b, axis=0)
+        along = np.sum(X_b.conj() * X, axis=0)
+        X_b = X_b * np.where(along != 0, along / np.abs(along), 1.0)[None, :]
+        Y = X + t * (X - X_b)
+        return Y / np.linalg.norm(Y, axis=0)
+
+    return lam + t * (lam - lam_b), ahead(U, U_b), ahead(V, V_b)
+
+
+def refine_spectrum(mats, lam0, U0, V0, symmetric: bool, previous: RefineState | None = None,
+                    speed0: float | None = None):
     """(lam, U, V, state) of every mode of a previous case refined at the new matrices by
     residual inverse iteration (module docstring), or None when any mode fails to converge
     within _MAX_STEPS or the modes may have swapped.
@@ -210,11 +249,20 @@ def refine_spectrum(mats, lam0, U0, V0, symmetric: bool, previous: RefineState |
         The pencil is symmetric (left vectors = right vectors).
     previous : RefineState, optional
         The state returned with the previous case, when it was refined too.
+    speed0 : float, optional
+        The previous case's speed [rad/s] (default: the new case's); with ``previous``, the
+        start is extrapolated in speed through the previous two cases.
     """
-    lam = np.array(lam0, dtype=complex)
-    real = lam.imag == 0
+    lam0 = np.array(lam0, dtype=complex)
+    real = lam0.imag == 0
     U = U0.astype(complex) / np.linalg.norm(U0, axis=0)
     V = V0.astype(complex) / np.linalg.norm(V0, axis=0)
+    start = (lam0, U.copy(), V.copy())
+    speed = float(getattr(mats, "speed", 0.0))
+    lam, U, V = _extrapolated(lam0, U, V, previous, speed)
+    lam[real] = lam[real].real
+    U[:, real], V[:, real] = _real_phase(U[:, real]), _real_phase(V[:, real])
+    predicted = lam.copy()
     cache = []
 
     def pattern():  # built when a factor is first needed, once per case
@@ -231,6 +279,10 @@ def refine_spectrum(mats, lam0, U0, V0, symmetric: bool, previous: RefineState |
         V, YV = U, YU
     else:
         YV = terms.products(V, True)
+    # the first residual at the start vectors' own Rayleigh value at the new matrices
+    # (Neumaier's order), not at tau, where P(tau)^-1 P(tau) u = u would leave only rounding
+    lam = _rayleigh(terms.n, lam, V, YU)
+    lam[real] = lam[real].real
     steps = np.zeros(lam.size, dtype=int)
     todo = np.arange(lam.size)
     while todo.size and steps[todo[0]] < _MAX_STEPS:
@@ -248,10 +300,12 @@ def refine_spectrum(mats, lam0, U0, V0, symmetric: bool, previous: RefineState |
             # a new factor at the current estimate makes the rate ~|lambda - estimate|
             if _refactor(pattern, lus, lam, todo) is None:
                 return None
-    if todo.size or _moved_too_far(np.asarray(lam0, dtype=complex), lam):
+    if todo.size or _moved_too_far(predicted, lam):
         return None
     U[:, real], V[:, real] = _real_phase(U[:, real]), _real_phase(V[:, real])
-    return lam, U, (U if symmetric else V), RefineState(tuple(lus), steps)
+    before = speed if speed0 is None else float(speed0)
+    return lam, U, (U if symmetric else V), RefineState(tuple(lus), steps, start,
+                                                         (before, speed))
 
 
 def _step(terms, lus, lam, right, left, cols, symmetric: bool, real) -> np.ndarray:
