@@ -85,3 +85,28 @@ def test_fine_mesh_pool_of_a_campbell_diagram_is_accepted_after_polishing(monkey
         ref = geardyn.modal(model, 1, target_hz=abs(lam) / (2 * np.pi))
         tol = 10 * (bound[j] + ref.eigenvalue_error_bound)
         assert _relative(lam, ref.eigenvalues[0]) <= tol
+
+
+@pytest.mark.slow
+def test_polishing_keeps_the_double_eigenvalues_of_a_finer_mesh():
+    """At 2500 elements per shaft (25 010 DOF) the y and z bending pairs at rest are equal to
+    ~1e-11 and every mode of the 18 is above 1/100 of the threshold, so all are polished; the
+    members of a pair, refined each at its own eigenvalue, move by rounding only and both stay
+    (the swap guard's floor, _eigen_warm._MOVE_FLOOR).  Expected values: the cold solve's own
+    eigenvalues, which polishing may move only within their error bound."""
+    model = geardyn.assemble(geardyn.examples.saxena2017(n_elements=2500))
+    seen = []  # the unpolished eigenvalues
+    plain = _eigen._polished_spectrum
+
+    def spy(p, found):
+        seen.append(found[0].copy())
+        return plain(p, found)
+
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(_eigen, "_polished_spectrum", spy)
+        res = geardyn.modal(model, 18)
+    assert len(seen) == 1
+    assert res.eigenvalue_error_bound <= MAX_ERROR_BOUND
+    assert _relative(res.spectrum.lam, seen[0]).max() <= 1e-6
+    pairs = np.abs(np.diff(res.spectrum.lam)) <= 1e-9 * np.abs(res.spectrum.lam[1:])
+    assert pairs.sum() >= 2  # the two y/z bending pairs near 3.24 and 3.29 kHz are kept

@@ -110,6 +110,9 @@ def test_two_modes_caught_by_one_eigenvalue_are_refused():
     assert _moved_too_far(tau, np.array([10.5 + 100j, 10.5 + 100j, 30 + 200j]))
     assert _moved_too_far(tau, np.array([10.0 + 100j, 10.2 + 100j, 30 + 200j]) + [0.8, 0, 0])
     assert not _moved_too_far(tau, np.array([9.5 + 100j, 11.5 + 100j, 30 + 200j]))
+    double = np.array([1.0 + 1000j, 1.0 + 1000j])  # equal starts: rounding moves pass
+    assert not _moved_too_far(double, double + np.array([1e-9, -1e-9]))
+    assert _moved_too_far(double, double + np.array([1e-3, -1e-3]))
 
 
 def test_campbell_in_two_worker_processes_equals_the_serial_sweep(reducer):

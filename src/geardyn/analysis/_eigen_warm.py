@@ -56,16 +56,17 @@ _MAX_STEPS = 8
 # other mode's start (see _moved_too_far); farther, and it may have been caught by the other
 # mode's eigenvalue.
 _MOVE_FRACTION = 0.5
+# Moves below this (relative) always pass: a (near-)double eigenvalue, whose members are equal
+# to ~1e-11 (the y and z modes of a symmetric rotor at rest), moves by its rounding when it is
+# refined; modes that close are one cluster for the biorthonormalisation anyway (1e-7,
+# geardyn.analysis._eigen._CLUSTER_TOL), whose checks refuse two copies of one vector.
+_MOVE_FLOOR = 1e-8
 # At least every this many consecutive warm cases, one is solved cold.
 _COLD_EVERY = 16
 # A mode's factor is kept for the next case when the mode converged in at most this many steps;
 # a mode not converged after _REFRESH_AT steps gets a new factor at its current estimate.
 _REUSE_STEPS = 3
 _REFRESH_AT = 4
-# Relative change of a vector's direction in a step below which its backward error is computed
-# (a bigger change means a start far from the mode; the vector after a step of 1e-4 is often
-# converged already: its error is the change times the rate, |lambda - tau| / gap).
-_CORRECTION_TOL = 1e-4
 # Largest model factored in its own DOF order (see _refactor).
 _NATURAL_ORDER_MAX = 2000
 
@@ -286,15 +287,17 @@ def refine_spectrum(mats, lam0, U0, V0, symmetric: bool, previous: RefineState |
     steps = np.zeros(lam.size, dtype=int)
     todo = np.arange(lam.size)
     while todo.size and steps[todo[0]] < _MAX_STEPS:
-        small = _step(terms, lus, lam, (U, YU), (V, YV), todo, symmetric, real)
+        _step(terms, lus, lam, (U, YU), (V, YV), todo, symmetric, real)
         steps[todo] += 1
         if not np.all(np.isfinite(lam[todo])):
             return None
-        done = todo[small]
-        ok = terms.backward_errors(lam[done], U[:, done], YU[:, done]) <= _WARM_TOL
+        # converged: the backward errors alone (a cheap product beside the step's solves; a
+        # test on the step's change of direction is ill-defined for a mode already converged,
+        # whose correction is all rounding, e.g. either member of a near-degenerate pair)
+        ok = terms.backward_errors(lam[todo], U[:, todo], YU[:, todo]) <= _WARM_TOL
         if not symmetric:
-            ok &= terms.backward_errors(lam[done], V[:, done], YV[:, done], True) <= _WARM_TOL
-        todo = np.setdiff1d(todo, done[ok])
+            ok &= terms.backward_errors(lam[todo], V[:, todo], YV[:, todo], True) <= _WARM_TOL
+        todo = todo[~ok]
         if todo.size and steps[todo[0]] == _REFRESH_AT:
             # slow (a kept factor of a matrix that moved on, or a start far from the mode):
             # a new factor at the current estimate makes the rate ~|lambda - estimate|
@@ -308,34 +311,27 @@ def refine_spectrum(mats, lam0, U0, V0, symmetric: bool, previous: RefineState |
                                                          (before, speed))
 
 
-def _step(terms, lus, lam, right, left, cols, symmetric: bool, real) -> np.ndarray:
+def _step(terms, lus, lam, right, left, cols, symmetric: bool, real):
     """One residual inverse iteration step of the modes ``cols``: vectors, their products
-    (``right`` = (U, YU), ``left`` = (V, YV)) and ``lam`` updated in place; whether each
-    vector's direction changed by less than _CORRECTION_TOL."""
+    (``right`` = (U, YU), ``left`` = (V, YV)) and ``lam`` updated in place."""
     (U, YU), (V, YV) = right, left
-    small = _correct(lus, U, cols, terms.residual(lam[cols], YU[:, cols]), "N")
+    _correct(lus, U, cols, terms.residual(lam[cols], YU[:, cols]), "N")
     YU[:, cols] = terms.products(U[:, cols])
     if not symmetric:
-        small &= _correct(lus, V, cols, terms.residual(lam[cols], YV[:, cols]), "T")
+        _correct(lus, V, cols, terms.residual(lam[cols], YV[:, cols]), "T")
         YV[:, cols] = terms.products(V[:, cols], True)
     new = _rayleigh(terms.n, lam[cols], V[:, cols], YU[:, cols])
     lam[cols] = np.where(real[cols], new.real + 0j, new)
-    return small
 
 
-def _correct(lus, X, cols, R, trans: str) -> np.ndarray:
+def _correct(lus, X, cols, R, trans: str):
     """x <- (x - P(tau)^-1 r) / norm for the columns ``cols`` of X (in place), each with its
-    own factor; whether each direction changed by less than _CORRECTION_TOL."""
+    own factor."""
     D = np.empty(R.shape, dtype=complex)
     for j, c in enumerate(cols):
         D[:, j] = lus[c].solve(R[:, j], trans=trans)
-    Xc = X[:, cols]
-    along = np.sum(Xc.conj() * D, axis=0)
-    change = np.linalg.norm(D - Xc * along[None, :], axis=0) / np.maximum(np.abs(1 - along),
-                                                                          1e-300)
-    Xc = Xc - D
+    Xc = X[:, cols] - D
     X[:, cols] = Xc / np.linalg.norm(Xc, axis=0)
-    return change <= _CORRECTION_TOL
 
 
 def _real_phase(X: np.ndarray) -> np.ndarray:
@@ -352,12 +348,13 @@ def _moved_too_far(tau: np.ndarray, lam: np.ndarray) -> bool:
     apart, as a pair's forward and backward whirl do with speed, by up to their gap, and a mode
     move towards a neighbour by a third of theirs; it excludes two modes converged to one
     eigenvalue (each would have to be nearer its own start than the other's by that factor)
-    and swapped modes."""
+    and swapped modes.  Moves below _MOVE_FLOOR (relative) always pass."""
     starts = np.concatenate([tau, tau.conj()])
     for r in range(tau.size):
         others = np.delete(starts, [r, r + tau.size])  # itself and its own conjugate
-        if others.size and not abs(lam[r] - tau[r]) < _MOVE_FRACTION * np.min(
-                np.abs(others - lam[r])):
+        own = abs(lam[r] - tau[r])
+        if others.size and own > _MOVE_FLOOR * abs(tau[r]) \
+                and not own < _MOVE_FRACTION * np.min(np.abs(others - lam[r])):
             return True
     return False
 
