@@ -297,6 +297,7 @@ def refine_spectrum(mats, lam0, U0, V0, symmetric: bool, previous: RefineState |
         ok = terms.backward_errors(lam[todo], U[:, todo], YU[:, todo]) <= _WARM_TOL
         if not symmetric:
             ok &= terms.backward_errors(lam[todo], V[:, todo], YV[:, todo], True) <= _WARM_TOL
+        ok &= _bound_met(mats, lam, U, V, todo, symmetric)
         todo = todo[~ok]
         if todo.size and steps[todo[0]] == _REFRESH_AT:
             # slow (a kept factor of a matrix that moved on, or a start far from the mode):
@@ -309,6 +310,17 @@ def refine_spectrum(mats, lam0, U0, V0, symmetric: bool, previous: RefineState |
     before = speed if speed0 is None else float(speed0)
     return lam, U, (U if symmetric else V), RefineState(tuple(lus), steps, start,
                                                          (before, speed))
+
+
+def _bound_met(mats, lam, U, V, cols, symmetric: bool) -> np.ndarray:
+    """Per mode of ``cols``: its eigenvalue error bound (:func:`geardyn.analysis._accuracy.
+    mode_accuracy`) is below 1/100 of the threshold, as the cold path's polishing asks: a mode
+    of condition number 1e7 (a finely meshed shaft's) needs a backward error far below
+    _WARM_TOL, and gets it in one more step."""
+    from ._accuracy import MAX_ERROR_BOUND, mode_accuracy
+
+    _, bound = mode_accuracy(mats, lam[cols], U[:, cols], V[:, cols], same_vectors=symmetric)
+    return bound <= 0.01 * MAX_ERROR_BOUND
 
 
 def _step(terms, lus, lam, right, left, cols, symmetric: bool, real):
