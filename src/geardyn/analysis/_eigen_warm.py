@@ -294,10 +294,11 @@ def refine_spectrum(mats, lam0, U0, V0, symmetric: bool, previous: RefineState |
         # converged: the backward errors alone (a cheap product beside the step's solves; a
         # test on the step's change of direction is ill-defined for a mode already converged,
         # whose correction is all rounding, e.g. either member of a near-degenerate pair)
-        ok = terms.backward_errors(lam[todo], U[:, todo], YU[:, todo]) <= _WARM_TOL
+        eta = terms.backward_errors(lam[todo], U[:, todo], YU[:, todo])
         if not symmetric:
-            ok &= terms.backward_errors(lam[todo], V[:, todo], YV[:, todo], True) <= _WARM_TOL
-        ok &= _bound_met(mats, lam, U, V, todo, symmetric)
+            eta = np.maximum(eta, terms.backward_errors(lam[todo], V[:, todo], YV[:, todo],
+                                                        True))
+        ok = (eta <= _WARM_TOL) & _bound_met(mats, lam, U, V, todo, symmetric, eta)
         todo = todo[~ok]
         if todo.size and steps[todo[0]] == _REFRESH_AT:
             # slow (a kept factor of a matrix that moved on, or a start far from the mode):
@@ -312,15 +313,17 @@ def refine_spectrum(mats, lam0, U0, V0, symmetric: bool, previous: RefineState |
                                                          (before, speed))
 
 
-def _bound_met(mats, lam, U, V, cols, symmetric: bool) -> np.ndarray:
-    """Per mode of ``cols``: its eigenvalue error bound (:func:`geardyn.analysis._accuracy.
-    mode_accuracy`) is below 1/100 of the threshold, as the cold path's polishing asks: a mode
-    of condition number 1e7 (a finely meshed shaft's) needs a backward error far below
-    _WARM_TOL, and gets it in one more step."""
-    from ._accuracy import MAX_ERROR_BOUND, mode_accuracy
+def _bound_met(mats, lam, U, V, cols, symmetric: bool, eta) -> np.ndarray:
+    """Per mode of ``cols`` (``eta``: their local backward errors): its eigenvalue error bound
+    (:func:`geardyn.analysis._accuracy.mode_accuracy`) is below 1/100 of the threshold, as the
+    cold path's polishing asks, or cannot get lower (the backward error is at the rounding of
+    the data, DATA_EPS, below which the bound does not fall).  A mode of condition number 1e7
+    (a finely meshed shaft's) needs a backward error far below _WARM_TOL for the first, and
+    gets it in one more step."""
+    from ._accuracy import DATA_EPS, MAX_ERROR_BOUND, mode_accuracy
 
     _, bound = mode_accuracy(mats, lam[cols], U[:, cols], V[:, cols], same_vectors=symmetric)
-    return bound <= 0.01 * MAX_ERROR_BOUND
+    return (bound <= 0.01 * MAX_ERROR_BOUND) | (eta <= DATA_EPS)
 
 
 def _step(terms, lus, lam, right, left, cols, symmetric: bool, real):
