@@ -37,6 +37,10 @@ MAX_EIGEN_RESIDUAL = 1e-8
 MAX_BIORTHONORMALITY = 1e-6
 #: Largest accepted first-order relative error bound of an eigenvalue.
 MAX_ERROR_BOUND = 1e-6
+#: A result that fails the checks has its modes above 1 / this of a threshold refined (the
+#: margin keeps the result clear of the threshold, so that the neighbouring cases of a sweep
+#: pass too); a warm-started mode is refined until it is below it.
+POLISH_MARGIN = 100.0
 #: Relative rounding assumed in the assembled matrices (a few units of double precision).
 DATA_EPS = 4.0 * np.finfo(float).eps
 

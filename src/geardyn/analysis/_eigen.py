@@ -35,8 +35,6 @@ from .errors import AnalysisError, TooFewModesError
 
 # Largest system refined by the dense path when the sparse result fails its accuracy checks.
 _DENSE_REFINE_MAX = 3000
-# A sparse result that fails its checks has its modes above 1 / this of a threshold refined.
-_POLISH_MARGIN = 100.0
 # Real eigenvalues are those with |Im| below this fraction of |lambda|.
 _REAL_TOL = 1e-10
 # Eigenvalues closer than this (relative) are biorthonormalised together as one cluster.
@@ -1122,19 +1120,18 @@ def _warm_spectrum(p: _Problem, warm: Spectrum):
 
 def _polished_spectrum(p: _Problem, found):
     """(found, what was tried): a sparse result that failed its checks with its modes whose
-    error bound or backward error is over 1/_POLISH_MARGIN of its threshold refined at their
-    own eigenvalues (:func:`._eigen_warm.polish_modes`; the margin keeps the result clear of
-    the threshold, so that the neighbouring cases of a sweep pass too), when that converges;
-    else ``found`` unchanged.  The modes keep their order (each moves by far less than the
+    error bound or backward error is over 1/POLISH_MARGIN of its threshold refined at their
+    own eigenvalues (:func:`._eigen_warm.polish_modes`), when that converges; else ``found``
+    unchanged.  The modes keep their order (each moves by far less than the
     distance to its neighbours)."""
-    from ._accuracy import MAX_EIGEN_RESIDUAL, MAX_ERROR_BOUND
+    from ._accuracy import MAX_EIGEN_RESIDUAL, MAX_ERROR_BOUND, POLISH_MARGIN
     from ._eigen_warm import polish_modes
 
     lam, U, V, lu, sigma, complete, _ = found
     with np.errstate(all="ignore"):
         eta, bound = mode_accuracy(p.mats, lam, U, V, same_vectors=p.symmetric)
-    bad = np.flatnonzero(~((bound <= MAX_ERROR_BOUND / _POLISH_MARGIN)
-                           & (eta <= MAX_EIGEN_RESIDUAL / _POLISH_MARGIN)))
+    bad = np.flatnonzero(~((bound <= MAX_ERROR_BOUND / POLISH_MARGIN)
+                           & (eta <= MAX_EIGEN_RESIDUAL / POLISH_MARGIN)))
     if bad.size == 0 or not np.all(np.isfinite(lam)):
         return found, []
     tried = [f"refining {bad.size} of its modes by residual inverse iteration"]

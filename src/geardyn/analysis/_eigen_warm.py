@@ -29,7 +29,8 @@ is P(lambda) u = 0 of the *new* matrices whatever the LU), so a mode's factor is
 next case while the mode converges in at most _REUSE_STEPS steps.
 
 A mode is accepted when the backward errors of u and v, computed with the full matrices, are
-below _WARM_TOL.  The case is accepted only when every mode converged and every eigenvalue
+below _WARM_TOL and its eigenvalue error bound is below 1/POLISH_MARGIN of the threshold (or
+at the rounding floor of the data, :func:`_bound_met`).  The case is accepted only when every mode converged and every eigenvalue
 ended nearer its own start than any other start by a factor 1 / _MOVE_FRACTION (so no two
 modes converged to the same eigenvalue, and modes cannot have swapped).  Otherwise, and at least
 every _COLD_EVERY cases (so that a mode that enters the wanted set from outside is found, as the
@@ -315,15 +316,15 @@ def refine_spectrum(mats, lam0, U0, V0, symmetric: bool, previous: RefineState |
 
 def _bound_met(mats, lam, U, V, cols, symmetric: bool, eta) -> np.ndarray:
     """Per mode of ``cols`` (``eta``: their local backward errors): its eigenvalue error bound
-    (:func:`geardyn.analysis._accuracy.mode_accuracy`) is below 1/100 of the threshold, as the
-    cold path's polishing asks, or cannot get lower (the backward error is at the rounding of
+    (:func:`geardyn.analysis._accuracy.mode_accuracy`) is below 1/POLISH_MARGIN of the
+    threshold, as the cold path's polishing asks, or cannot get lower (the backward error is at the rounding of
     the data, DATA_EPS, below which the bound does not fall).  A mode of condition number 1e7
     (a finely meshed shaft's) needs a backward error far below _WARM_TOL for the first, and
     gets it in one more step."""
-    from ._accuracy import DATA_EPS, MAX_ERROR_BOUND, mode_accuracy
+    from ._accuracy import DATA_EPS, MAX_ERROR_BOUND, POLISH_MARGIN, mode_accuracy
 
     _, bound = mode_accuracy(mats, lam[cols], U[:, cols], V[:, cols], same_vectors=symmetric)
-    return (bound <= 0.01 * MAX_ERROR_BOUND) | (eta <= DATA_EPS)
+    return (bound <= MAX_ERROR_BOUND / POLISH_MARGIN) | (eta <= DATA_EPS)
 
 
 def _step(terms, lus, lam, right, left, cols, symmetric: bool, real):
@@ -384,7 +385,10 @@ def polish_modes(mats, lam, U, V, symmetric: bool, cols: np.ndarray):
     1 / (lambda - sigma), so the modes far above the shift, e.g. a slender shaft's torsion
     modes among its bending modes, come out with backward errors ~1e-12, which a condition
     number of ~1e5 turns into an eigenvalue error bound above the threshold; one or two
-    steps at the mode's own eigenvalue bring the backward error to rounding level."""
+    steps at the mode's own eigenvalue bring the backward error to rounding level.  (With
+    the factor at the eigenvalue itself the first correction is mostly rounding, which
+    P(tau)^-1 turns into the eigenvector, as inverse iteration from a random start would; the
+    result counts only by its backward error and bound, checked as for every mode.)"""
     cols = np.asarray(cols, dtype=int)
     found = refine_spectrum(mats, lam[cols], U[:, cols], V[:, cols], symmetric)
     if found is None:
