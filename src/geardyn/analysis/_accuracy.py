@@ -285,6 +285,7 @@ def _numeric_cause(mats) -> str:
 
 def refuse(mats, failure: str, tried: str) -> AccuracyError:
     """The typed error for a result geardyn cannot stand behind."""
+    cause = likely_cause(mats)
     return AccuracyError(f"modal result refused: {failure} after {tried}; likely cause: "
-                         f"{likely_cause(mats)}; use frf(..., method='direct') for responses",
-                         failure=failure, cause=likely_cause(mats))
+                         f"{cause}; for responses use frf(..., method='direct') (CLI: geardyn "
+                         f"frf --method direct)", failure=failure, cause=cause)
