@@ -154,7 +154,7 @@ def test_starts_are_extrapolated_linearly_in_speed():
     u = rng.standard_normal((6, 1)) + 1j * rng.standard_normal((6, 1))
     u /= np.linalg.norm(u)
     lam_b, lam_k = np.array([1.0 + 10j]), np.array([1.5 + 11j])
-    state = RefineState((None,), np.array([1]), (lam_b, u * 1j, u * 1j), (10.0, 20.0))
+    state = RefineState((lam_b, u * 1j, u * 1j), (10.0, 20.0), np.array([1]))
     lam, U, V = _extrapolated(lam_k, u, u, state, 40.0)  # two steps ahead
     np.testing.assert_allclose(lam, [2.5 + 13j], rtol=1e-15)
     assert abs(abs(np.vdot(U[:, 0], u[:, 0])) - 1) < 1e-14

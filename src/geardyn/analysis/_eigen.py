@@ -68,7 +68,7 @@ class Spectrum:
     lu: Any = None  # SuperLU of K + sigma C + sigma^2 M (sparse path), reused for the residual
     accuracy: Accuracy | None = None  # eigen residual, error bound, biorthonormality
     # consecutive cases of a sweep solved warm (from the previous case's modes) up to this one,
-    # and the factors the last of them used (._eigen_warm.RefineState)
+    # and what the next one extrapolates its start from (._eigen_warm.RefineState)
     warm_cases: int = 0
     refine_state: Any = None
     speed: float = 0.0  # the reference shaft's speed of the matrices solved [rad/s]

@@ -8,8 +8,8 @@ about two hundred applications of the shift-invert operator, most of the time of
 model's Campbell diagram.  Here every mode r of the previous case, with eigenvalue tau_r and
 vectors (u_r, v_r), is refined on its own:
 
-* one complex sparse LU of P(tau_r) = K + tau_r C + tau_r^2 M (the sparsity pattern and its
-  alignment are computed once per case, :class:`PencilPattern`);
+* one complex sparse LU of P(tau_r) = K + tau_r C + tau_r^2 M at the mode's start tau_r (the
+  sparsity pattern and its alignment are computed once per case, :class:`PencilPattern`);
 * residual inverse iteration (Neumaier 1985, "Residual inverse iteration for the nonlinear
   eigenvalue problem") with that one LU: u <- u - P(tau)^-1 P(lambda) u and
   v <- v - P(tau)^-T P(lambda)^T v, normalised, which converges to the exact eigenvector of
@@ -24,9 +24,11 @@ From the third case of a sweep on, the starts (tau_r and the vectors) are extrap
 in speed through the two cases before (:func:`_extrapolated`): the error of the start, and so
 the number of steps, is then second order in the speed step.
 
-The iteration converges with the LU of a nearby matrix too (only more slowly: its fixed point
-is P(lambda) u = 0 of the *new* matrices whatever the LU), so a mode's factor is kept for the
-next case while the mode converges in at most _REUSE_STEPS steps.
+The iteration converges with the LU of a nearby matrix too, only more slowly (its fixed point
+is P(lambda) u = 0 of the new matrices whatever the LU), at a rate ~|lambda - tau| / gap.  With
+extrapolated starts a new factor per mode and case at its start costs less than the steps a
+factor kept from the case before needs (a 10 250-DOF model's 20-speed sweep: 8.1 s against
+10.6 s; the same on small models).
 
 A mode is accepted when the backward errors of u and v, computed with the full matrices, are
 below _WARM_TOL and its eigenvalue error bound is below 1/POLISH_MARGIN of the threshold (or
@@ -50,8 +52,7 @@ import numpy as np
 # error is this over the relative gap to the nearest mode, are biorthonormal to ~1e-8 (the
 # threshold is 1e-6).
 _WARM_TOL = 1e-12
-# Residual inverse iteration steps per mode before the case is given to the cold path (a step
-# is two solves, ~1/15 of a new factor for a small model: factors are kept, steps spent).
+# Residual inverse iteration steps per mode before the case is given to the cold path.
 _MAX_STEPS = 8
 # A mode's eigenvalue must end at most this fraction as far from its own start as from any
 # other mode's start (see _moved_too_far); farther, and it may have been caught by the other
@@ -64,9 +65,7 @@ _MOVE_FRACTION = 0.5
 _MOVE_FLOOR = 1e-8
 # At least every this many consecutive warm cases, one is solved cold.
 _COLD_EVERY = 16
-# A mode's factor is kept for the next case when the mode converged in at most this many steps;
-# a mode not converged after _REFRESH_AT steps gets a new factor at its current estimate.
-_REUSE_STEPS = 3
+# A mode not converged after this many steps gets a new factor at its current estimate.
 _REFRESH_AT = 4
 # Largest model factored in its own DOF order (see _refactor).
 _NATURAL_ORDER_MAX = 2000
@@ -163,17 +162,6 @@ def _rayleigh(n: int, lam, V, YU) -> np.ndarray:
     return np.where((a != 0) & np.isfinite(out), out, lam)
 
 
-def _factors(pattern, tau: np.ndarray, previous):
-    """SuperLU of P(tau_r) for each mode: the previous case's factor where that mode
-    converged in at most _REUSE_STEPS steps (residual inverse iteration converges with the LU
-    of a nearby matrix too, only slower), else a new one; None when one is exactly singular
-    (tau is an eigenvalue to the last digit: the cold path takes the case)."""
-    lus = list(previous.lus) if previous is not None else [None] * tau.size
-    steps = previous.steps if previous is not None else np.full(tau.size, _MAX_STEPS)
-    stale = [r for r in range(tau.size) if lus[r] is None or steps[r] > _REUSE_STEPS]
-    return _refactor(pattern, lus, tau, stale)
-
-
 def _refactor(pattern, lus, lam, cols):
     """New factors of P(lam_r) for the modes ``cols`` (in ``lus``, in place); None when one
     is exactly singular."""
@@ -193,22 +181,20 @@ def _refactor(pattern, lus, lam, cols):
 
 @dataclass(frozen=True)
 class RefineState:
-    """What a refined case hands to the next one: the factors it used, how many steps each
-    mode took with them, and the modes it started from (the case before it: ``start`` =
-    (lam, U, V)) with the speeds [rad/s] of that case and of this one, for the next case's
-    extrapolated start (:func:`_extrapolated`)."""
+    """What a refined case hands to the next one, for its extrapolated start
+    (:func:`_extrapolated`): the modes this case started from (those of the case before it,
+    ``start`` = (lam, U, V)), the speeds [rad/s] of that case and of this one, and how many
+    steps each mode took."""
 
-    lus: tuple
+    start: tuple
+    speeds: tuple[float, float]
     steps: np.ndarray
-    start: tuple | None = None
-    speeds: tuple[float, float] | None = None
 
     def reordered(self, order: np.ndarray) -> "RefineState":
         """The same state with its modes in ``order``."""
-        start = None if self.start is None else (self.start[0][order], self.start[1][:, order],
-                                                 self.start[2][:, order])
-        return RefineState(tuple(self.lus[i] for i in order), self.steps[order], start,
-                           self.speeds)
+        lam, U, V = self.start
+        return RefineState((lam[order], U[:, order], V[:, order]), self.speeds,
+                           self.steps[order])
 
 
 def _extrapolated(lam, U, V, previous: RefineState | None, speed: float):
@@ -218,7 +204,7 @@ def _extrapolated(lam, U, V, previous: RefineState | None, speed: float):
     when there is no case before.  A start is only a start: the iteration converges to the
     mode whatever it is, only faster from a better one (the error of a linear extrapolation
     is second order in the step)."""
-    if previous is None or previous.start is None or previous.start[0].shape != lam.shape:
+    if previous is None or previous.start[0].shape != lam.shape:
         return lam, U, V
     (lam_b, U_b, V_b), (speed_b, speed_k) = previous.start, previous.speeds
     t = 1.0 if speed_k == speed_b else (speed - speed_k) / (speed_k - speed_b)
@@ -250,7 +236,8 @@ def refine_spectrum(mats, lam0, U0, V0, symmetric: bool, previous: RefineState |
     symmetric : bool
         The pencil is symmetric (left vectors = right vectors).
     previous : RefineState, optional
-        The state returned with the previous case, when it was refined too.
+        The state returned with the previous case, when it was refined too (its start
+        extrapolates this one's).
     speed0 : float, optional
         The previous case's speed [rad/s] (default: the new case's); with ``previous``, the
         start is extrapolated in speed through the previous two cases.
@@ -272,7 +259,7 @@ def refine_spectrum(mats, lam0, U0, V0, symmetric: bool, previous: RefineState |
             cache.append(PencilPattern(mats.M, mats.C, mats.K))
         return cache[0]
 
-    lus = _factors(pattern, lam, previous)
+    lus = _refactor(pattern, [None] * lam.size, lam, np.arange(lam.size))
     if lus is None:
         return None
     terms = _Pencil(mats)
@@ -310,8 +297,7 @@ def refine_spectrum(mats, lam0, U0, V0, symmetric: bool, previous: RefineState |
         return None
     U[:, real], V[:, real] = _real_phase(U[:, real]), _real_phase(V[:, real])
     before = speed if speed0 is None else float(speed0)
-    return lam, U, (U if symmetric else V), RefineState(tuple(lus), steps, start,
-                                                         (before, speed))
+    return lam, U, (U if symmetric else V), RefineState(start, (before, speed), steps)
 
 
 def _bound_met(mats, lam, U, V, cols, symmetric: bool, eta) -> np.ndarray:
