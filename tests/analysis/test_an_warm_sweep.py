@@ -160,3 +160,20 @@ def test_starts_are_extrapolated_linearly_in_speed():
     assert abs(abs(np.vdot(U[:, 0], u[:, 0])) - 1) < 1e-14
     lam2, U2, _ = _extrapolated(lam_k, u, u, state, 15.0)  # backwards: no extrapolation
     assert lam2 is lam_k and U2 is u
+
+
+@pytest.mark.slow
+def test_warm_sweep_of_a_fine_mesh_equals_cold_solves():
+    """The paper rotor at 1024 elements per shaft (10 250 DOF), 18 modes at 6000..6600 rpm: the
+    speeds after the first are refined warm (the third and fourth from extrapolated starts),
+    and each equals the cold ARPACK solve of its own speed within the two results' own error
+    bounds (their sum, ~1.6e-8 at this mesh; measured 1.5e-10)."""
+    model = assemble(geardyn.examples.saxena2017(n_elements=1024))
+    speeds = [6000.0, 6200.0, 6400.0, 6600.0]
+    chain = _chain(model, speeds)
+    assert [r.spectrum.warm_cases for r in chain] == [0, 1, 2, 3]
+    for rpm, res in zip(speeds, chain):
+        fresh = geardyn.modal(model, 18, speed=rpm * RPM)
+        tol = res.eigenvalue_error_bound + fresh.eigenvalue_error_bound
+        assert np.max(np.abs(res.eigenvalues - fresh.eigenvalues) / np.abs(fresh.eigenvalues)) \
+            <= tol
