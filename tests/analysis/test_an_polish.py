@@ -49,18 +49,21 @@ def test_polish_restores_perturbed_modes_to_the_cold_solution():
     assert eta[cols].max() <= 1e-14
 
 
-def test_polish_refuses_a_mode_caught_by_its_neighbour():
-    """A start far from its own mode, nearer to the next one, is either refused (None) or
-    does not move by more than a quarter of the distance to its neighbour: it never silently
-    becomes a copy of the neighbour."""
+def test_polish_finds_the_mode_at_its_own_eigenvalue_from_a_wrong_start():
+    """Mode 8 started from mode 9's vectors (its own eigenvalue kept): the factor at its own
+    eigenvalue makes the iteration find mode 8 again (the first correction, rounding amplified
+    by P(lambda_8)^-1, points along mode 8), never a copy of mode 9, which would be refused by
+    the swap guard.  Expected values: the cold solve's own modes."""
     mats = system_matrices(geardyn.examples.saxena2017(), 0.0)
     sp = _eigen.solve(mats, 12, method="sparse")
-    lam = sp.lam.copy()
-    lam[8] = sp.lam[8] + 0.9 * (sp.lam[9] - sp.lam[8])  # 28.9 krad/s, near mode 9
-    polished = polish_modes(mats, lam, sp.U.copy(), sp.V.copy(), False, np.array([8]))
-    if polished is not None:
-        assert abs(polished[0][8] - lam[8]) < 0.25 * abs(lam[9] - lam[8])
-        assert not np.isclose(polished[0][8], sp.lam[9], rtol=1e-6)
+    U, V = sp.U.copy(), sp.V.copy()
+    U[:, 8], V[:, 8] = sp.U[:, 9], sp.V[:, 9]
+    polished = polish_modes(mats, sp.lam.copy(), U, V, False, np.array([8]))
+    assert polished is not None
+    assert _relative(polished[0][8], sp.lam[8]) <= 1e-10
+    mac = abs(np.vdot(polished[1][:, 8], sp.U[:, 8])) ** 2 / (
+        np.vdot(polished[1][:, 8], polished[1][:, 8]).real * np.vdot(sp.U[:, 8], sp.U[:, 8]).real)
+    assert mac > 1 - 1e-10
 
 
 @pytest.mark.slow

@@ -3,7 +3,8 @@ solved in worker processes (analysis._campbell_sweep).
 
 The reference in every test is the cold solve of the same matrices (ARPACK shift-invert from a
 fixed start vector, then the same accuracy checks): an independent computation of the same
-eigenpairs, by another algorithm.
+eigenpairs, by another algorithm (on the fine mesh its torsion modes are polished by the same
+residual inverse iteration, from ARPACK's values).
 """
 
 from __future__ import annotations
@@ -80,10 +81,9 @@ def test_a_cold_solve_at_least_every_cold_every_cases(reducer):
 def test_degenerate_pairs_at_rest_fall_back_to_cold_and_stay_right():
     """At 0 rpm the paper rotor's y and z modes are near-equal pairs whose basis the solver
     picks arbitrarily; a small speed splits them and turns their vectors into whirling
-    combinations: refining them one by one lets both members of a pair converge to one
-    eigenvalue.  The warm path refuses that case (neither ends nearer its own start than the
-    other's by the factor _MOVE_FRACTION) and the cold solve answers; once split, the pairs
-    move apart and are refined warm.  Every result equals a fresh cold solve of its own speed
+    combinations, which residual inverse iteration with one factor per member cannot sort
+    out: at 1 rpm those modes stay at backward errors ~1e-8 for _MAX_STEPS steps, and the
+    cold solve answers; once split, the pairs move apart and are refined warm.  Every result equals a fresh cold solve of its own speed
     (eigenvalues to 1e-10, MAC to 1 - 1e-10)."""
     system = geardyn.examples.saxena2017()
     model = assemble(system)
@@ -177,3 +177,53 @@ def test_warm_sweep_of_a_fine_mesh_equals_cold_solves():
         tol = res.eigenvalue_error_bound + fresh.eigenvalue_error_bound
         assert np.max(np.abs(res.eigenvalues - fresh.eigenvalues) / np.abs(fresh.eigenvalues)) \
             <= tol
+
+
+@pytest.mark.parametrize("total, workers, sizes", [
+    (9, 4, [3, 2, 2, 2]), (10, 4, [3, 3, 2, 2]), (101, 2, [34, 34, 33]), (20, 2, [10, 10]),
+    (3, 4, [1, 1, 1])])
+def test_speeds_are_split_into_equal_blocks_one_per_worker_at_least(monkeypatch, total, workers,
+                                                                    sizes):
+    """Blocks of at most _BLOCK (50) speeds, at least one per worker, sizes differing by one at
+    most, in speed order (the pool is replaced by a serial map of the same tasks)."""
+    from geardyn.analysis import _campbell_sweep as sweep
+
+    class SerialPool:
+        def __init__(self, *args, **kwargs):
+            pass
+
+        def imap_unordered(self, fn, tasks):
+            return map(fn, tasks)
+
+        def close(self):
+            pass
+
+        def join(self):
+            pass
+
+    class Context:
+        Pool = SerialPool
+
+    import multiprocessing
+
+    monkeypatch.setattr(multiprocessing, "get_context", lambda method: Context)
+    seen = []
+    monkeypatch.setattr(sweep, "solve_block", lambda model, speeds, *rest: seen.append(
+        speeds.tolist()) or [float(x) for x in speeds])
+    speeds = np.arange(float(total))
+    out = sweep.solve_speeds(None, speeds, 18, 12, "auto", workers, lambda done, total: None)
+    assert [len(b) for b in seen] == sizes
+    assert out == speeds.tolist()
+
+
+def test_no_start_is_extrapolated_across_the_real_axis():
+    """A heavily damped mode whose frequency falls would be extrapolated below the real axis,
+    and its start would lead to the conjugate eigenvalue (found by the review of this code on a
+    3-DOF pencil); the modes are then not extrapolated at all."""
+    from geardyn.analysis._eigen_warm import RefineState, _extrapolated
+
+    u = np.ones((3, 1), dtype=complex) / np.sqrt(3)
+    lam_b, lam_k = np.array([-1.0 + 0.3j]), np.array([-1.1 + 0.1j])
+    state = RefineState((lam_b, u, u), (0.0, 1.0), np.array([1]))
+    lam, U, _ = _extrapolated(lam_k, u, u, state, 2.0)  # would be -1.2 - 0.1j
+    assert lam is lam_k and U is u

@@ -3,8 +3,8 @@
 Each speed is one eigen-problem; consecutive speeds share what does not change (the default
 shift, the rigid-body basis when K keeps its null space) and each starts from the previous
 speed's modes (``geardyn.modal(..., reuse=previous)``, :mod:`._eigen_warm`).  The speeds are
-independent otherwise, so with ``workers > 1`` contiguous blocks of speeds (at most _BLOCK, and at least one per
-worker) are solved in
+independent otherwise, so with ``workers > 1`` equal contiguous blocks of speeds (at most
+_BLOCK each, at least one per worker) are solved in
 worker processes (a ``multiprocessing`` pool with the "spawn" start method: no fork of a
 process whose BLAS runs threads; Ctrl-C stops the workers too), each block starting cold at
 its first speed, and the modes are
@@ -25,8 +25,8 @@ import numpy as np
 from .errors import AnalysisError, TooFewModesError
 
 # Most speeds per block handed to a worker: small enough for steady progress, large enough that
-# each block's cold first speed and its transfer stay a small share of the work.  Fewer speeds
-# than workers x _BLOCK are split evenly, so that every worker has a block.
+# each block's cold first speed and its transfer stay a small share of the work.  The speeds
+# are split into equal blocks, as many as needed for that but at least one per worker.
 _BLOCK = 50
 # Most worker processes the default ``workers="auto"`` starts, and the least work (speeds x
 # DOF) worth starting them for: a worker takes ~1 s to start (it imports numpy, scipy,
@@ -121,9 +121,11 @@ def solve_speeds(model, speeds_rpm: np.ndarray, n_pool: int, n_req: int, method:
         return solve_block(model, speeds_rpm, n_pool, n_req, method, tick)
     from multiprocessing import get_context
 
-    size = min(_BLOCK, -(-total // workers))
-    starts = list(range(0, total, size))
-    tasks = [(a, model, speeds_rpm[a:a + size], n_pool, n_req, method) for a in starts]
+    # equal contiguous blocks, at least one per worker and at most _BLOCK speeds each
+    blocks_of = np.array_split(np.arange(total), max(min(workers, total), -(-total // _BLOCK)))
+    starts = [int(b[0]) for b in blocks_of]
+    tasks = [(int(b[0]), model, speeds_rpm[b[0]:b[-1] + 1], n_pool, n_req, method)
+             for b in blocks_of]
     blocks, done = {}, 0
     # workers ignore SIGINT: Ctrl-C reaches this process, which stops them all (terminate)
     pool = get_context("spawn").Pool(workers, initializer=_ignore_sigint)

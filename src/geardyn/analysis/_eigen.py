@@ -990,8 +990,9 @@ def solve(mats: Matrices, n_modes, method: str = "auto", *, shift=None, target_h
     path, which finds the modes nearest its shift -s, widens its search until that is certain.
 
     The result is checked against the thresholds of :mod:`._accuracy` (eigen residual,
-    biorthonormality, eigenvalue error bound).  A sparse result that fails is recomputed by
-    the dense path (n <= _DENSE_REFINE_MAX); a result that still fails raises
+    biorthonormality, eigenvalue error bound).  A sparse result that fails has its modes
+    above 1/POLISH_MARGIN of a threshold polished (:func:`_polished_spectrum`), then is
+    recomputed by the dense path (n <= _DENSE_REFINE_MAX); a result that still fails raises
     :class:`AccuracyError` naming the likely cause.
 
     ``rigid``: an M-orthonormal basis of null(K) known already (e.g. from the previous case
@@ -1122,8 +1123,8 @@ def _polished_spectrum(p: _Problem, found):
     """(found, what was tried): a sparse result that failed its checks with its modes whose
     error bound or backward error is over 1/POLISH_MARGIN of its threshold refined at their
     own eigenvalues (:func:`._eigen_warm.polish_modes`), when that converges; else ``found``
-    unchanged.  The modes keep their order (each moves by far less than the
-    distance to its neighbours)."""
+    unchanged.  The modes keep their order (each moves by less than a third of the distance to
+    its neighbours, :func:`._eigen_warm._moved_too_far`)."""
     from ._accuracy import MAX_EIGEN_RESIDUAL, MAX_ERROR_BOUND, POLISH_MARGIN
     from ._eigen_warm import polish_modes
 

@@ -1,5 +1,5 @@
-"""Warm-started eigen-solve for sweeps: each mode of the previous case refined by shift-invert
-at its own eigenvalue.
+"""Warm-started eigen-solve for sweeps: each mode of the previous case refined by residual
+inverse iteration from a start extrapolated to the new case.
 
 In a sweep (the speeds of a Campbell diagram) the modes of one case differ little from those of
 the case before.  The cold sparse path (:func:`geardyn.analysis._eigen.sparse_modes`) runs
@@ -48,7 +48,8 @@ import numpy as np
 
 # Backward error (||P(lambda) u|| over the size of the terms acting on u) below which a refined
 # mode is accepted: far below the accuracy threshold (1e-8), so that a warm result equals a
-# cold one (whose pairs have ~1e-16) to ~1e-11 relative in its eigenvalues; its vectors, whose
+# cold one (whose pairs have ~1e-16, or ~1e-12 far above the shift before polishing) to
+# ~1e-11 relative in its eigenvalues; its vectors, whose
 # error is this over the relative gap to the nearest mode, are biorthonormal to ~1e-8 (the
 # threshold is 1e-6).
 _WARM_TOL = 1e-12
@@ -208,7 +209,12 @@ def _extrapolated(lam, U, V, previous: RefineState | None, speed: float):
         return lam, U, V
     (lam_b, U_b, V_b), (speed_b, speed_k) = previous.start, previous.speeds
     t = 1.0 if speed_k == speed_b else (speed - speed_k) / (speed_k - speed_b)
-    if not (np.isfinite(t) and 0 < t <= 2):
+    if not (np.isfinite(t) and 0 < t <= 2 + 1e-9):  # (rounding of uneven steps: 2.0000000001)
+        return lam, U, V
+    predicted = lam + t * (lam - lam_b)
+    if np.any((lam.imag > 0) & (predicted.imag <= 0)):
+        # a heavily damped mode whose frequency falls: extrapolated across the real axis, its
+        # start would lead to the conjugate eigenvalue (a true pair, so no test would see it)
         return lam, U, V
 
     def ahead(X, X_b):
@@ -218,7 +224,7 @@ def _extrapolated(lam, U, V, previous: RefineState | None, speed: float):
         Y = X + t * (X - X_b)
         return Y / np.linalg.norm(Y, axis=0)
 
-    return lam + t * (lam - lam_b), ahead(U, U_b), ahead(V, V_b)
+    return predicted, ahead(U, U_b), ahead(V, V_b)
 
 
 def refine_spectrum(mats, lam0, U0, V0, symmetric: bool, previous: RefineState | None = None,
@@ -289,12 +295,12 @@ def refine_spectrum(mats, lam0, U0, V0, symmetric: bool, previous: RefineState |
         ok = (eta <= _WARM_TOL) & _bound_met(mats, lam, U, V, todo, symmetric, eta)
         todo = todo[~ok]
         if todo.size and steps[todo[0]] == _REFRESH_AT:
-            # slow (a kept factor of a matrix that moved on, or a start far from the mode):
-            # a new factor at the current estimate makes the rate ~|lambda - estimate|
+            # slow (a start far from the mode): a new factor at the current estimate makes
+            # the rate ~|lambda - estimate|
             if _refactor(pattern, lus, lam, todo) is None:
                 return None
-    if todo.size or _moved_too_far(predicted, lam):
-        return None
+    if todo.size or _moved_too_far(predicted, lam) or np.any(~real & (lam.imag <= 0)):
+        return None  # (an oscillatory mode that ended on the conjugate side: not the mode)
     U[:, real], V[:, real] = _real_phase(U[:, real]), _real_phase(V[:, real])
     before = speed if speed0 is None else float(speed0)
     return lam, U, (U if symmetric else V), RefineState(start, (before, speed), steps)
@@ -350,7 +356,10 @@ def _moved_too_far(tau: np.ndarray, lam: np.ndarray) -> bool:
     apart, as a pair's forward and backward whirl do with speed, by up to their gap, and a mode
     move towards a neighbour by a third of theirs; it excludes two modes converged to one
     eigenvalue (each would have to be nearer its own start than the other's by that factor)
-    and swapped modes.  Moves below _MOVE_FLOOR (relative) always pass."""
+    and modes that swapped relative to their starts (with extrapolated starts, the predicted
+    values).  Moves below _MOVE_FLOOR (relative) always pass: two modes that close which
+    converged to one vector are refused by the biorthonormalisation of their cluster (its
+    residual; a copy gave 4.7e6)."""
     starts = np.concatenate([tau, tau.conj()])
     for r in range(tau.size):
         others = np.delete(starts, [r, r + tau.size])  # itself and its own conjugate
