@@ -30,6 +30,12 @@ def reducer():
     return assemble(geardyn.examples.two_stage_reducer())
 
 
+def _mac(a, b):
+    """The modal assurance criterion of each column of a with the same column of b."""
+    return np.abs(np.sum(a.conj() * b, axis=0)) ** 2 / (
+        np.sum(np.abs(a) ** 2, axis=0) * np.sum(np.abs(b) ** 2, axis=0))
+
+
 def _chain(model, speeds_rpm, n_modes=18):
     out, previous = [], None
     for rpm in speeds_rpm:
@@ -49,10 +55,7 @@ def test_warm_chain_equals_cold_solves_on_a_non_symmetric_model(reducer):
     for rpm, res in zip(speeds, chain):
         fresh = geardyn.modal(reducer, 18, speed=rpm * RPM)
         np.testing.assert_allclose(res.eigenvalues, fresh.eigenvalues, rtol=1e-10)
-        a, b = res.right_vectors, fresh.right_vectors
-        mac = np.abs(np.sum(a.conj() * b, axis=0)) ** 2 / (
-            np.sum(np.abs(a) ** 2, axis=0) * np.sum(np.abs(b) ** 2, axis=0))
-        assert mac.min() > 1 - 1e-10
+        assert _mac(res.right_vectors, fresh.right_vectors).min() > 1 - 1e-10
         assert res.eigen_residual < 1e-10
         # warm vectors stop at backward errors <= _WARM_TOL: biorthonormal to ~1e-8 (cold ~1e-10)
         assert max(res.biorthonormality_residuals) < 1e-7
@@ -83,8 +86,8 @@ def test_degenerate_pairs_at_rest_fall_back_to_cold_and_stay_right():
     picks arbitrarily; a small speed splits them and turns their vectors into whirling
     combinations, which residual inverse iteration with one factor per member cannot sort
     out: at 1 rpm those modes stay at backward errors ~1e-8 for _MAX_STEPS steps, and the
-    cold solve answers; once split, the pairs move apart and are refined warm.  Every result equals a fresh cold solve of its own speed
-    (eigenvalues to 1e-10, MAC to 1 - 1e-10)."""
+    cold solve answers; once split, the pairs move apart and are refined warm.  Every result
+    equals a fresh cold solve of its own speed (eigenvalues to 1e-10, MAC to 1 - 1e-10)."""
     system = geardyn.examples.saxena2017()
     model = assemble(system)
     speeds = [0.0, 1.0, 2.0, 3.0]
@@ -94,10 +97,7 @@ def test_degenerate_pairs_at_rest_fall_back_to_cold_and_stay_right():
     for rpm, res in zip(speeds, chain):
         fresh = geardyn.modal(model, 12, speed=rpm * RPM)
         np.testing.assert_allclose(res.eigenvalues, fresh.eigenvalues, rtol=1e-10)
-        a, b = res.right_vectors, fresh.right_vectors
-        mac = np.abs(np.sum(a.conj() * b, axis=0)) ** 2 / (
-            np.sum(np.abs(a) ** 2, axis=0) * np.sum(np.abs(b) ** 2, axis=0))
-        assert mac.min() > 1 - 1e-10
+        assert _mac(res.right_vectors, fresh.right_vectors).min() > 1 - 1e-10
 
 
 def test_two_modes_caught_by_one_eigenvalue_are_refused():

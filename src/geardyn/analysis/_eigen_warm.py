@@ -32,9 +32,10 @@ factor kept from the case before needs (a 10 250-DOF model's 20-speed sweep: 8.1
 
 A mode is accepted when the backward errors of u and v, computed with the full matrices, are
 below _WARM_TOL and its eigenvalue error bound is below 1/POLISH_MARGIN of the threshold (or
-at the rounding floor of the data, :func:`_bound_met`).  The case is accepted only when every mode converged and every eigenvalue
-ended nearer its own start than any other start by a factor 1 / _MOVE_FRACTION (so no two
-modes converged to the same eigenvalue, and modes cannot have swapped).  Otherwise, and at least
+at the rounding floor of the data, :func:`_converged`).  The case is accepted only when every
+mode converged, every eigenvalue ended nearer its own start than any other start by a factor
+1 / _MOVE_FRACTION (so no two modes converged to the same eigenvalue, and modes cannot have
+swapped), and no oscillatory mode ended on the conjugate side.  Otherwise, and at least
 every _COLD_EVERY cases (so that a mode that enters the wanted set from outside is found, as the
 cold path would find it), the caller solves the case cold.  Whatever the path, the modes then
 pass the same accuracy checks as every other result (:func:`geardyn.analysis._eigen._finish`).
@@ -248,15 +249,9 @@ def refine_spectrum(mats, lam0, U0, V0, symmetric: bool, previous: RefineState |
         The previous case's speed [rad/s] (default: the new case's); with ``previous``, the
         start is extrapolated in speed through the previous two cases.
     """
-    lam0 = np.array(lam0, dtype=complex)
-    real = lam0.imag == 0
-    U = U0.astype(complex) / np.linalg.norm(U0, axis=0)
-    V = V0.astype(complex) / np.linalg.norm(V0, axis=0)
-    start = (lam0, U.copy(), V.copy())
     speed = float(getattr(mats, "speed", 0.0))
-    lam, U, V = _extrapolated(lam0, U, V, previous, speed)
-    lam[real] = lam[real].real
-    U[:, real], V[:, real] = _real_phase(U[:, real]), _real_phase(V[:, real])
+    start, (lam, U, V) = _starts(lam0, U0, V0, previous, speed)
+    real = start[0].imag == 0
     predicted = lam.copy()
     cache = []
 
@@ -285,15 +280,7 @@ def refine_spectrum(mats, lam0, U0, V0, symmetric: bool, previous: RefineState |
         steps[todo] += 1
         if not np.all(np.isfinite(lam[todo])):
             return None
-        # converged: the backward errors alone (a cheap product beside the step's solves; a
-        # test on the step's change of direction is ill-defined for a mode already converged,
-        # whose correction is all rounding, e.g. either member of a near-degenerate pair)
-        eta = terms.backward_errors(lam[todo], U[:, todo], YU[:, todo])
-        if not symmetric:
-            eta = np.maximum(eta, terms.backward_errors(lam[todo], V[:, todo], YV[:, todo],
-                                                        True))
-        ok = (eta <= _WARM_TOL) & _bound_met(mats, lam, U, V, todo, symmetric, eta)
-        todo = todo[~ok]
+        todo = todo[~_converged(terms, mats, lam, (U, YU), (V, YV), todo, symmetric)]
         if todo.size and steps[todo[0]] == _REFRESH_AT:
             # slow (a start far from the mode): a new factor at the current estimate makes
             # the rate ~|lambda - estimate|
@@ -306,17 +293,38 @@ def refine_spectrum(mats, lam0, U0, V0, symmetric: bool, previous: RefineState |
     return lam, U, (U if symmetric else V), RefineState(start, (before, speed), steps)
 
 
-def _bound_met(mats, lam, U, V, cols, symmetric: bool, eta) -> np.ndarray:
-    """Per mode of ``cols`` (``eta``: their local backward errors): its eigenvalue error bound
-    (:func:`geardyn.analysis._accuracy.mode_accuracy`) is below 1/POLISH_MARGIN of the
-    threshold, as the cold path's polishing asks, or cannot get lower (the backward error is at the rounding of
-    the data, DATA_EPS, below which the bound does not fall).  A mode of condition number 1e7
-    (a finely meshed shaft's) needs a backward error far below _WARM_TOL for the first, and
-    gets it in one more step."""
+def _starts(lam0, U0, V0, previous: RefineState | None, speed: float):
+    """(the modes as given, normalised: the next case's ``RefineState.start``; the starts of
+    the iteration: those modes extrapolated to ``speed``, real ones kept real)."""
+    lam0 = np.array(lam0, dtype=complex)
+    real = lam0.imag == 0
+    U = U0.astype(complex) / np.linalg.norm(U0, axis=0)
+    V = V0.astype(complex) / np.linalg.norm(V0, axis=0)
+    lam, Ue, Ve = _extrapolated(lam0, U, V, previous, speed)
+    lam = lam.copy()
+    Ue, Ve = Ue.copy(), Ve.copy()
+    lam[real] = lam[real].real
+    Ue[:, real], Ve[:, real] = _real_phase(Ue[:, real]), _real_phase(Ve[:, real])
+    return (lam0, U, V), (lam, Ue, Ve)
+
+
+def _converged(terms, mats, lam, right, left, cols, symmetric: bool) -> np.ndarray:
+    """Per mode of ``cols``: converged, judged by the backward errors of u and v (<= _WARM_TOL)
+    and the eigenvalue error bound (:func:`geardyn.analysis._accuracy.mode_accuracy`) below
+    1/POLISH_MARGIN of the threshold, as the cold path's polishing asks, or at its floor (the
+    backward error at the rounding of the data, DATA_EPS).  A mode of condition number 1e7 (a
+    finely meshed shaft's) needs a backward error far below _WARM_TOL for the bound, and gets
+    it in one more step.  (The backward errors alone, not the step's change of direction: that
+    is ill-defined for a mode already converged, whose correction is all rounding, e.g. either
+    member of a near-degenerate pair.)"""
     from ._accuracy import DATA_EPS, MAX_ERROR_BOUND, POLISH_MARGIN, mode_accuracy
 
+    (U, YU), (V, YV) = right, left
+    eta = terms.backward_errors(lam[cols], U[:, cols], YU[:, cols])
+    if not symmetric:
+        eta = np.maximum(eta, terms.backward_errors(lam[cols], V[:, cols], YV[:, cols], True))
     _, bound = mode_accuracy(mats, lam[cols], U[:, cols], V[:, cols], same_vectors=symmetric)
-    return (bound <= MAX_ERROR_BOUND / POLISH_MARGIN) | (eta <= DATA_EPS)
+    return (eta <= _WARM_TOL) & ((bound <= MAX_ERROR_BOUND / POLISH_MARGIN) | (eta <= DATA_EPS))
 
 
 def _step(terms, lus, lam, right, left, cols, symmetric: bool, real):

@@ -428,8 +428,8 @@ def modal(system, n_modes: int | str = 12, *, speed: float | None = None, method
         :meth:`geardyn.operators.LinearModel.same_null_space_as` proves that K has the same
         null space (otherwise it is searched for again); and on the sparse path its modes
         start the eigen-solve (each refined by residual inverse iteration,
-        :mod:`geardyn.analysis._eigen_warm`, with ARPACK as the fallback).  The result is the one a fresh call gives, to round-off,
-        and passes the same accuracy checks.
+        :mod:`geardyn.analysis._eigen_warm`, with ARPACK as the fallback).  The result is the
+        one a fresh call gives, to round-off, and passes the same accuracy checks.
 
     Overdamped (real) eigenvalues found among the lowest are returned in
     ``overdamped_eigenvalues``; if fewer than ``n_modes`` oscillatory modes exist the call fails.
