@@ -301,3 +301,34 @@ def test_a_slow_soft_support_mode_is_not_counted_as_rigid():
     mats = system_matrices(system)
     N = _eigen.rigid_body_modes(mats, _eigen.default_shift(mats), 1e-3)
     assert N.shape[1] == 0
+
+
+def test_error_bound_holds_where_the_residual_sits_in_soft_dofs():
+    """Found by the slow property profile (seed 2, shrunk): a 31.6 mm x 3.16 mm steel shaft of
+    one element under a 2.08 kg disk with 1 kg m^2 polar and 0.0316 kg m^2 diametral inertia,
+    1.2e7 N/m bearings (one damped, c = 1e-4 k), at rest.  Its disk-tilting pair at 55 rad/s is
+    a double eigenvalue; the dense path returned one member 2.9e-7 off with an error bound of
+    5.4e-9 (the residual sits in DOFs whose stiffness terms are small, so the norm-based bound
+    kappa x eta~ missed it).  Expected value: mpmath 1.3, ``mp.eig`` at 40 digits of the
+    state-space matrix A^-1 B of geardyn's own assembled M, C, K: -0.0011647694778247510297
+    + 55.029577675346479277j (twice).  Every mode must be within its bound of it."""
+    steel = Material(2.1e11, 0.3, 7850.0)
+    k = 12448087.656769862
+    shaft = Shaft("s0", (ShaftSection(0.03162277660168381, 0.0031622776601683794,
+                                      n_elements=1),), steel)
+    bearings = (Bearing("s0", 0, k, k, k_xx=k, k_torsion=1e-3 * k),
+                Bearing("s0", 1, k, k, c_yy=1e-4 * k, c_zz=1e-4 * k, k_xx=k,
+                        k_torsion=1e-3 * k))
+    system = System(shafts=(shaft,), bearings=bearings,
+                    disks=(Disk("s0", 0, 2.0811782804682033, 1.0, 0.03162277660168381),))
+    res = geardyn.modal(system, "all", speed=0.0)
+    exact = -0.0011647694778247510297 + 55.029577675346479277j
+    pair = res.eigenvalues[np.abs(res.eigenvalues - exact) < 1e-3 * abs(exact)]
+    assert pair.size == 2
+    from geardyn.analysis._accuracy import mode_accuracy
+
+    sp = res.spectrum
+    _, bound = mode_accuracy(system_matrices(system, 0.0), sp.lam, sp.U, sp.V, False)
+    for lam, b in zip(sp.lam, bound):
+        if abs(lam - exact) < 1e-3 * abs(exact):
+            assert abs(lam - exact) / abs(exact) <= b

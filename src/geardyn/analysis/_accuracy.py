@@ -12,9 +12,16 @@ eigenvalue problems"):
   perturbations of each entry of M, C, K: the model of their rounding, and far less pessimistic
   than the normwise one when stiffness spans many decades, e.g. 1e3 N/m bearings under 1e12 N/m
   shaft elements);
-* error bound  max_r kappa_r * max(eta~_r, DATA_EPS), with the local backward error
-  eta~_r = ||P(lambda_r) u_r|| / ||(|lambda_r|^2 |M| + |lambda_r| |C| + |K|) |u_r|||: a first-order estimate of the relative
-  error |d lambda_r| / |lambda_r| that also counts the rounding of M, C, K themselves (DATA_EPS).
+* error bound  max_r of a first-order bound of the relative error |d lambda_r| / |lambda_r|
+  that also counts the rounding of M, C, K themselves (DATA_EPS): the larger of
+  kappa_r * max(eta~_r, DATA_EPS), with the local backward error
+  eta~_r = ||P(lambda_r) u_r|| / ||(|lambda_r|^2 |M| + |lambda_r| |C| + |K|) |u_r|||, and
+  (max(|v_r|^T |P(lambda_r) u_r|, |P(lambda_r)^T v_r|^T |u_r|) + DATA_EPS |v_r|^T (...) |u_r|)
+  / (|lambda_r| |v_r^T (2 lambda_r M + C) u_r|), the residual weighted by the other vector.
+  The first alone assumes the residual spread over the DOFs like the terms acting on u; where
+  it sits in DOFs of small stiffness that the mode moves (the slow property suite's 1-element
+  shaft under a 2 kg, 1 kg m^2 disk: a tilting pair at 55 rad/s, equal in exact arithmetic),
+  the second is the one that holds (2.9e-7, the measured error, where the first said 5.4e-9).
 
 Frobenius norms are used for the matrices in eta (cheap for sparse, >= the 2-norm), so eta is
 slightly smaller than with 2-norms.
@@ -105,9 +112,9 @@ def _residual_terms(mats, lam, X, transpose: bool):
 
 
 def mode_accuracy(mats, lam, U, V, same_vectors: bool) -> tuple[np.ndarray, np.ndarray]:
-    """Per mode: backward error eta_r (worst of right and left) and relative error bound
-    kappa_r max(eta_r, DATA_EPS).  Both are independent of the vectors' scaling.  Non-finite
-    values (overflowing models) become inf."""
+    """Per mode: backward error eta_r (worst of right and left) and relative error bound (see
+    the module docstring).  Both are independent of the vectors' scaling.  Non-finite values
+    (overflowing models) become inf."""
     nm, nc, nk = matrix_norms(mats)
     absl = np.abs(lam)
     with np.errstate(all="ignore"):
@@ -116,14 +123,17 @@ def mode_accuracy(mats, lam, U, V, same_vectors: bool) -> tuple[np.ndarray, np.n
         r, local = np.linalg.norm(R, axis=0), np.linalg.norm(S, axis=0)
         eta = r / (scale * np.linalg.norm(U, axis=0))
         eta_local = r / local
+        weighted = np.sum(np.abs(V) * np.abs(R), axis=0)  # |v|^T |P u|
         if not same_vectors:
             Rv, Sv, _, _ = _residual_terms(mats, lam, V, True)
             r = np.linalg.norm(Rv, axis=0)
             eta = np.maximum(eta, r / (scale * np.linalg.norm(V, axis=0)))
             eta_local = np.maximum(eta_local, r / np.linalg.norm(Sv, axis=0))
+            weighted = np.maximum(weighted, np.sum(np.abs(U) * np.abs(Rv), axis=0))
         deriv = np.abs(np.sum(V * (2 * lam[None, :] * MU + CU), axis=0))
         energy = np.sum(np.abs(V) * S, axis=0)  # |v|^T (|l|^2 |M| + |l| |C| + |K|) |u|
-        bound = energy / (absl * deriv) * np.maximum(eta_local, DATA_EPS)
+        bound = np.maximum(energy * np.maximum(eta_local, DATA_EPS),
+                           weighted + DATA_EPS * energy) / (absl * deriv)
     eta = np.where(np.isfinite(eta), eta, np.inf)
     bound = np.where(np.isfinite(bound), bound, np.inf)
     return eta, bound
