@@ -1,7 +1,8 @@
 """Scaling benchmark: the paper's rotor refined from 16 to 10 000 elements per shaft.
 
     python benchmarks/bench_scale.py [--max-elements 1024] [--threads single|default]
-                                     [--busy] [--compare] [--frf-points 2000] [--json FILE]
+                                     [--busy] [--compare [--repeat N]] [--frf-points 2000]
+                                     [--json FILE]
 
 For every size (``geardyn.examples.saxena2017(n_elements=n)``, 5 DOF per node) it times
 
@@ -37,7 +38,8 @@ Threads: ``--threads single`` (default) limits every BLAS to one thread for the 
 (the behaviour the policy replaces).  ``--busy`` starts one busy-loop process per core
 for the run (the machine loaded by "another process").  ``--compare`` runs the table twice
 under that load, single-threaded and default, and prints the ratios default / single (the
-acceptance asks for <= 1.5).  Always read the load average printed at the top: on a shared
+acceptance asks for <= 1.5); ``--repeat N`` alternates N such pairs and prints each cell's
+median ratio and range (one pair's cells spread widely on a loaded machine).  Always read the load average printed at the top: on a shared
 machine absolute times move with it; ratios measured side by side move much less.
 """
 
@@ -281,12 +283,23 @@ def run(sizes, threads: str, frf_points: int, progress: bool = True) -> list[dic
     return rows
 
 
-def print_ratios(single, default):
-    print("\nratio default-threaded / single-threaded, both under the same load:")
-    for a, b in zip(single, default):
-        text = ", ".join(f"{c} {b[c] / a[c]:.2f}" for c in COLUMNS
-                         if isinstance(a[c], float) and isinstance(b[c], float))
-        print(f"  {a['n_elements']} elements: {text}")
+def print_ratios(singles, defaults):
+    """Per size and column, the ratio default / single of each alternated pair of runs: the
+    median, and the range when there are several pairs (one-shot cells on a loaded machine
+    spread widely: assembly, which uses no BLAS, came out 0.5 to 2.9)."""
+    print(f"\nratio default-threaded / single-threaded, both under the same load "
+          f"({len(singles)} alternated pair(s) of runs; median [min..max]):")
+    for i, first in enumerate(singles[0]):
+        parts = []
+        for c in COLUMNS:
+            ratios = sorted(d[i][c] / s[i][c] for s, d in zip(singles, defaults)
+                            if isinstance(s[i][c], float) and isinstance(d[i][c], float))
+            if ratios:
+                median = ratios[len(ratios) // 2] if len(ratios) % 2 else \
+                    0.5 * (ratios[len(ratios) // 2 - 1] + ratios[len(ratios) // 2])
+                spread = f" [{ratios[0]:.2f}..{ratios[-1]:.2f}]" if len(ratios) > 1 else ""
+                parts.append(f"{c} {median:.2f}{spread}")
+        print(f"  {first['n_elements']} elements: {', '.join(parts)}")
 
 
 def main(argv=None) -> int:
@@ -300,6 +313,8 @@ def main(argv=None) -> int:
                         help="load every core with a busy-loop process during the run")
     parser.add_argument("--compare", action="store_true",
                         help="under load: single- vs default-threaded, and their ratios")
+    parser.add_argument("--repeat", type=int, default=1, metavar="N",
+                        help="with --compare: N alternated pairs of runs (median ratios)")
     parser.add_argument("--frf-points", type=int, default=FRF_POINTS,
                         help="direct-FRF points actually solved (scaled to 2000)")
     parser.add_argument("--train", type=int, metavar="N_SHAFTS",
@@ -315,12 +330,17 @@ def main(argv=None) -> int:
     print(f"load average {os.getloadavg()}, {os.cpu_count()} cores, python {sys.version.split()[0]}")
     out = {}
     if args.compare:
+        if args.repeat < 1:
+            parser.error(f"--repeat {args.repeat}: must be >= 1")
+        singles, defaults = [], []
         with busy_machine(os.cpu_count() or 1):
-            out["single"] = run(sizes, "single", args.frf_points)
-            out["default"] = run(sizes, "default", args.frf_points)
-        print_table(out["single"], "single-threaded BLAS, machine loaded by busy loops")
-        print_table(out["default"], "default BLAS threads, machine loaded by busy loops")
-        print_ratios(out["single"], out["default"])
+            for _ in range(args.repeat):  # alternated, so that drifts of the load hit both
+                singles.append(run(sizes, "single", args.frf_points))
+                defaults.append(run(sizes, "default", args.frf_points))
+        out["single"], out["default"] = singles, defaults
+        print_table(singles[0], "single-threaded BLAS, machine loaded by busy loops (run 1)")
+        print_table(defaults[0], "default BLAS threads, machine loaded by busy loops (run 1)")
+        print_ratios(singles, defaults)
     else:
         ctx = busy_machine(os.cpu_count() or 1) if args.busy else contextlib.nullcontext()
         with ctx:

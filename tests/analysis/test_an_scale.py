@@ -310,3 +310,20 @@ def test_benchmark_runs_the_smallest_size(capsys):
         warnings.simplefilter("error", RuntimeWarning)
         assert bench_scale.main(["--sizes", "4", "--frf-points", "20"]) == 0
     assert "| 4 | 50 |" in capsys.readouterr().out
+
+
+def test_benchmark_ratios_are_medians_of_alternated_pairs(capsys):
+    """--compare --repeat: per cell the median of the pairs' ratios and their range."""
+    sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "benchmarks"))
+    try:
+        import bench_scale
+    finally:
+        sys.path.pop(0)
+
+    def row(t):
+        return {"n_elements": 16, **{c: t for c in bench_scale.COLUMNS}}
+
+    bench_scale.print_ratios([[row(1.0)], [row(1.0)], [row(1.0)]],
+                             [[row(3.0)], [row(1.2)], [row(1.1)]])
+    out = capsys.readouterr().out
+    assert "3 alternated pair(s)" in out and "assemble 1.20 [1.10..3.00]" in out
