@@ -304,7 +304,7 @@ def test_a_slow_soft_support_mode_is_not_counted_as_rigid():
 
 
 def test_error_bound_holds_where_the_residual_sits_in_soft_dofs():
-    """Found by the slow property profile (seed 2, shrunk): a 31.6 mm x 3.16 mm steel shaft of
+    """Found by the slow property profile (seed 1, shrunk): a 31.6 mm x 3.16 mm steel shaft of
     one element under a 2.08 kg disk with 1 kg m^2 polar and 0.0316 kg m^2 diametral inertia,
     1.2e7 N/m bearings (one damped, c = 1e-4 k), at rest.  Its disk-tilting pair at 55 rad/s is
     a double eigenvalue; the dense path returned one member 2.9e-7 off with an error bound of
