@@ -18,7 +18,8 @@ import numpy as np
 import pytest
 
 import geardyn
-from geardyn.analysis import _eigen
+from geardyn.analysis import AnalysisError, _eigen
+from geardyn.analysis._inputs import system_matrices
 from geardyn.model import Bearing, Material, Shaft, ShaftSection, System
 
 STEEL = Material(youngs_modulus=2.1e11, poisson_ratio=0.3, density=7800.0)
@@ -54,8 +55,10 @@ def test_soft_bearings_search_hits_its_cap_but_is_confirmed_and_quiet(monkeypatc
     exact = _eigen.kinematic_rigid_modes(m)
     assert N.shape[1] == exact.shape[1] == 1
     assert _m_distance(m, N, exact) < 1e-10  # measured 2.0e-11
-    # the cap was reached: without the a-posteriori confirmation it warns
+    # the cap was reached: without the a-posteriori confirmation, and with no first-flexible
+    # estimate to search again below, it warns
     monkeypatch.setattr(_eigen, "_rigid_basis_confirmed", lambda *a: False)
+    monkeypatch.setattr(_eigen, "first_flexible_estimate", lambda *a: None)
     with pytest.warns(RuntimeWarning, match="cap of 60 steps"):
         _eigen.iterative_rigid_modes(m, s, 1e-3)
 
@@ -81,18 +84,32 @@ def test_a_model_without_rigid_modes_is_quiet():
     assert N.shape == (m.n_dof, 0)
 
 
-def test_a_basis_that_is_off_still_warns():
-    """Shift 2 pi x 50 kHz on the paper model: the basis is 2.3e-3 off the kinematic one."""
+def test_a_basis_that_is_off_is_searched_again_or_warns(monkeypatch):
+    """Shift 2 pi x 50 kHz on the paper model: the search stalls 2.3e-3 off the kinematic
+    basis; searched again at 0.2 x the first-flexible estimate it converges to it (expected:
+    the kinematic basis, exact to rounding), quietly; without an estimate it warns."""
     m = geardyn.assemble(geardyn.examples.saxena2017())
+    exact = _eigen.kinematic_rigid_modes(m)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)
+        N = _eigen.iterative_rigid_modes(m, 2 * np.pi * 5e4, 1e-3)
+    assert _m_distance(m, N, exact) < 1e-10
+    monkeypatch.setattr(_eigen, "first_flexible_estimate", lambda *a: None)
     with pytest.warns(RuntimeWarning, match="not converged"):
         N = _eigen.iterative_rigid_modes(m, 2 * np.pi * 5e4, 1e-3)
-    assert _m_distance(m, N, _eigen.kinematic_rigid_modes(m)) > 1e-6
+    assert _m_distance(m, N, exact) > 1e-6
 
 
-def test_without_the_system_an_unconverged_search_still_warns():
-    """A model from bare matrices has no kinematics to confirm against."""
+def test_without_the_system_an_unconverged_search_still_warns(monkeypatch):
+    """A model from bare matrices has no kinematics to confirm against: the search is made
+    again below the first flexible mode (quiet when that converges), and warns when it cannot
+    be."""
     m = soft_paper_model()
     bare = type(m).from_matrices(m.M, m.C, m.K)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)
+        _eigen.iterative_rigid_modes(bare, _eigen.default_shift(bare), 1e-3)
+    monkeypatch.setattr(_eigen, "first_flexible_estimate", lambda *a: None)
     with pytest.warns(RuntimeWarning, match="not converged"):
         _eigen.iterative_rigid_modes(bare, _eigen.default_shift(bare), 1e-3)
 
@@ -161,3 +178,40 @@ def test_soft_modes_below_the_counts_cut_are_not_missing_rigid_modes(monkeypatch
     monkeypatch.setattr(_eigen, "_RIGID_BLOCK_MAX", 16)  # the refusal after a short widening
     with pytest.raises(geardyn.analysis.AnalysisError, match="ambiguous"):
         _eigen.iterative_rigid_modes(mats, s, 1e-3)
+
+
+def _free_beside_supported():
+    """Found by the slow property profile (seed 22, shrunk): a free 0.51 m x 10 mm shaft of 75
+    elements beside a 0.26 m x 21.4 mm one on two cross-coupled bearings (k_yz = -k_zy = 0.3 k)."""
+    steel = Material(2.1e11, 0.3, 7850.0)
+    s0 = Shaft("s0", (ShaftSection(0.5099290892128707, 0.009999769744141627, n_elements=75),),
+               steel)
+    s1 = Shaft("s1", (ShaftSection(0.2598804958030793, 0.02142563895438168, n_elements=75),),
+               steel)
+
+    def bearing(node, k):
+        return Bearing("s1", node, k, k, k_yz=0.3 * k, k_zy=-0.3 * k, k_xx=k,
+                       k_torsion=1e-3 * k)
+
+    return System(shafts=(s0, s1), bearings=(bearing(0, 73043504.04123257),
+                                             bearing(75, 10689276.651123961)))
+
+
+def test_an_unconverged_rigid_search_is_made_again_below_the_first_flexible_mode():
+    """The default shift (6883 rad/s) lies above the free shaft's first flexible mode (~1100
+    rad/s): the search stalled at its cap and its basis carried 6 % motion of the supported
+    shaft, so the modes were refused for a non-symmetric stiffness acting on a rigid-body
+    motion.  Searched again at 0.2 x the first-flexible estimate, the basis is the free shaft's
+    six rigid motions (expected: exactly zero motion of the supported shaft, to rounding), with
+    no warning; at 3000 rad/s the gyroscopic coupling of the free shaft's tilts gives the
+    documented refusal (partly damped rigid-body modes), not the wrong one."""
+    system = _free_beside_supported()
+    mats = system_matrices(system, 0.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)
+        N = _eigen.rigid_body_modes(mats, _eigen.default_shift(mats), 1e-3)
+    on_s1 = np.array([label[0] == "s1" for label in mats.dof_map.labels])
+    assert N.shape[1] == 6
+    assert np.abs(N[on_s1]).max() <= 1e-9 * np.abs(N).max()
+    with pytest.raises(AnalysisError, match="partly damped"):
+        geardyn.modal(system, 12, speed=3000.0)

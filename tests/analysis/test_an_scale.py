@@ -205,9 +205,12 @@ def test_kinematics_unknown_without_the_system():
     assert _eigen.kinematic_rigid_modes(bare) is None
 
 
-def test_unconverged_rigid_search_warns():
-    """A shift far above the first flexible mode (573 Hz) cannot converge in 60 steps."""
+def test_unconverged_rigid_search_warns(monkeypatch):
+    """A shift far above the first flexible mode (573 Hz) cannot converge in 60 steps; with no
+    first-flexible estimate to search again below (test_an_rigid_search.py has the search
+    that recovers), it warns."""
     m = _model(16)
+    monkeypatch.setattr(_eigen, "first_flexible_estimate", lambda *a: None)
     with pytest.warns(RuntimeWarning, match="not converged"):
         _eigen.iterative_rigid_modes(m, 2 * np.pi * 5e4, 1e-3)
 

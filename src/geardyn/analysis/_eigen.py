@@ -301,9 +301,31 @@ def iterative_rigid_modes(mats: Matrices, s: float, rigid_tol: float):
     (_RIGID_GAP x (rigid_tol s)^2), no null vector can be hiding (it would dominate the
     iteration), so the iteration's count stands; a disagreement without that gap is refused.
     If the final block reaches its cap unconverged (a shift too close to the first flexible
-    mode), the last basis is used, and a RuntimeWarning says so unless that basis is
-    confirmed a posteriori (:func:`_rigid_basis_confirmed`).
+    mode) and its basis is not confirmed a posteriori (:func:`_rigid_basis_confirmed`), the
+    search is made again with the shift 0.2 x an estimate of the first flexible frequency
+    (:func:`first_flexible_estimate`; the rigid cut rigid_tol x s kept in rad/s); if that does
+    not converge either, the first basis is used and a RuntimeWarning says so.  (Found by the
+    slow property profile: a free 0.51 m x 10 mm shaft beside a stiff supported one, default
+    shift 6883 rad/s against a first flexible mode near 1100 rad/s; the unconverged basis
+    carried 6 % of the other shaft's motion, and the modes were refused for a non-symmetric
+    stiffness acting on a rigid-body motion that was not rigid.)
     """
+    N, ok, gap = _rigid_search(mats, s, rigid_tol)
+    if ok:
+        return N
+    estimate = first_flexible_estimate(mats, 1e-3 * s)
+    if estimate is not None and 0.0 < _SHIFT_FRACTION * estimate < s:
+        s2 = _SHIFT_FRACTION * estimate
+        N2, ok2, _ = _rigid_search(mats, s2, rigid_tol * s / s2)
+        if ok2:
+            return N2
+    _warn_unconverged(gap, s)
+    return N
+
+
+def _rigid_search(mats: Matrices, s: float, rigid_tol: float):
+    """(basis, converged or confirmed, last contamination factor) of the subspace iteration
+    of :func:`iterative_rigid_modes` at shift ``s``."""
     from scipy.linalg import qr
 
     M, K = mats.M, mats.K
@@ -341,9 +363,8 @@ def iterative_rigid_modes(mats: Matrices, s: float, rigid_tol: float):
             break
         b = min(n, 2 * b)  # every Ritz vector was rigid, or some were missed: widen the block
     N = _reconciled_basis(X, Ksym, absK, theta, rigid, expected, separated or explained)
-    if not converged and not _rigid_basis_confirmed(mats, N, r if explained else expected):
-        _warn_unconverged(gap, s)
-    return N
+    ok = converged or _rigid_basis_confirmed(mats, N, r if explained else expected)
+    return N, ok, gap
 
 
 def _soft_directions_explain_count(X, Ksym, theta, rigid, expected: int) -> bool:
