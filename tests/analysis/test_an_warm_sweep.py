@@ -154,7 +154,7 @@ def test_starts_are_extrapolated_linearly_in_speed():
     u = rng.standard_normal((6, 1)) + 1j * rng.standard_normal((6, 1))
     u /= np.linalg.norm(u)
     lam_b, lam_k = np.array([1.0 + 10j]), np.array([1.5 + 11j])
-    state = RefineState((lam_b, u * 1j, u * 1j), (10.0, 20.0), np.array([1]))
+    state = RefineState((lam_b, u * 1j, u * 1j), (10.0, 20.0))
     lam, U, V = _extrapolated(lam_k, u, u, state, 40.0)  # two steps ahead
     np.testing.assert_allclose(lam, [2.5 + 13j], rtol=1e-15)
     assert abs(abs(np.vdot(U[:, 0], u[:, 0])) - 1) < 1e-14
@@ -224,6 +224,6 @@ def test_no_start_is_extrapolated_across_the_real_axis():
 
     u = np.ones((3, 1), dtype=complex) / np.sqrt(3)
     lam_b, lam_k = np.array([-1.0 + 0.3j]), np.array([-1.1 + 0.1j])
-    state = RefineState((lam_b, u, u), (0.0, 1.0), np.array([1]))
+    state = RefineState((lam_b, u, u), (0.0, 1.0))
     lam, U, _ = _extrapolated(lam_k, u, u, state, 2.0)  # would be -1.2 - 0.1j
     assert lam is lam_k and U is u

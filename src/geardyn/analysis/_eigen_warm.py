@@ -185,18 +185,15 @@ def _refactor(pattern, lus, lam, cols):
 class RefineState:
     """What a refined case hands to the next one, for its extrapolated start
     (:func:`_extrapolated`): the modes this case started from (those of the case before it,
-    ``start`` = (lam, U, V)), the speeds [rad/s] of that case and of this one, and how many
-    steps each mode took."""
+    ``start`` = (lam, U, V)) and the speeds [rad/s] of that case and of this one."""
 
     start: tuple
     speeds: tuple[float, float]
-    steps: np.ndarray
 
     def reordered(self, order: np.ndarray) -> "RefineState":
         """The same state with its modes in ``order``."""
         lam, U, V = self.start
-        return RefineState((lam[order], U[:, order], V[:, order]), self.speeds,
-                           self.steps[order])
+        return RefineState((lam[order], U[:, order], V[:, order]), self.speeds)
 
 
 def _extrapolated(lam, U, V, previous: RefineState | None, speed: float):
@@ -290,7 +287,7 @@ def refine_spectrum(mats, lam0, U0, V0, symmetric: bool, previous: RefineState |
         return None  # (an oscillatory mode that ended on the conjugate side: not the mode)
     U[:, real], V[:, real] = _real_phase(U[:, real]), _real_phase(V[:, real])
     before = speed if speed0 is None else float(speed0)
-    return lam, U, (U if symmetric else V), RefineState(start, (before, speed), steps)
+    return lam, U, (U if symmetric else V), RefineState(start, (before, speed))
 
 
 def _starts(lam0, U0, V0, previous: RefineState | None, speed: float):
